@@ -1,0 +1,168 @@
+#include <clearstep/geometry/kinematics.h>
+
+#include <algorithm>
+#include <sstream>
+#include <stdexcept>
+
+namespace clearstep {
+
+namespace {
+
+Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d S;
+  S << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return S;
+}
+
+void checkConfiguration(const char* fn, const RobotModel& model, const Eigen::Isometry3d& X_WB,
+                        const Eigen::VectorXd& q) {
+  if (q.size() != model.nq()) {
+    std::ostringstream s;
+    s << fn << "(): q has " << q.size() << " entries; model '" << model.name() << "' has "
+      << model.nq() << " moving joints";
+    throw std::invalid_argument(s.str());
+  }
+  for (Eigen::Index i = 0; i < q.size(); ++i)
+    if (!std::isfinite(q[i]))
+      throw std::invalid_argument(std::string(fn) + "(): q[" + std::to_string(i) + "] (joint '" +
+                                  model.joints()[static_cast<std::size_t>(model.jointOfQ(static_cast<int>(i)))].name +
+                                  "') is not finite");
+  if (!X_WB.matrix().allFinite())
+    throw std::invalid_argument(std::string(fn) + "(): the base pose is not finite");
+}
+
+Eigen::Isometry3d jointMotion(const Joint& j, double q) {
+  Eigen::Isometry3d M = Eigen::Isometry3d::Identity();
+  switch (j.type) {
+    case JointType::Revolute:
+    case JointType::Continuous:
+      M.linear() = Eigen::AngleAxisd(q, j.axis_J).toRotationMatrix();
+      break;
+    case JointType::Prismatic:
+      M.translation() = j.axis_J * q;
+      break;
+    case JointType::Fixed:
+      break;
+  }
+  return M;
+}
+
+}  // namespace
+
+void forwardKinematics(const RobotModel& model, const Eigen::Isometry3d& X_WB,
+                       const Eigen::VectorXd& q, std::vector<Eigen::Isometry3d>& X_WL) {
+  checkConfiguration("forwardKinematics", model, X_WB, q);
+  X_WL.resize(model.links().size());
+  X_WL[static_cast<std::size_t>(model.rootLink())] = X_WB;
+  for (const Joint& j : model.joints()) {
+    const double qj = j.q_index >= 0 ? q[j.q_index] : 0.0;
+    X_WL[static_cast<std::size_t>(j.child_link)] =
+        X_WL[static_cast<std::size_t>(j.parent_link)] * j.X_PJ * jointMotion(j, qj);
+  }
+}
+
+std::vector<Eigen::Isometry3d> forwardKinematics(const RobotModel& model,
+                                                 const Eigen::Isometry3d& X_WB,
+                                                 const Eigen::VectorXd& q) {
+  std::vector<Eigen::Isometry3d> X_WL;
+  forwardKinematics(model, X_WB, q, X_WL);
+  return X_WL;
+}
+
+Eigen::Vector3d centerOfMass(const RobotModel& model, const std::vector<Eigen::Isometry3d>& X_WL,
+                             const std::vector<int>& links, double* mass) {
+  if (X_WL.size() != model.links().size()) {
+    std::ostringstream s;
+    s << "centerOfMass(): " << X_WL.size() << " link poses for a model with "
+      << model.links().size() << " links";
+    throw std::invalid_argument(s.str());
+  }
+  double m = 0;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (int l : links) {
+    const Inertial& in = model.links().at(static_cast<std::size_t>(l)).inertial;
+    m += in.mass;
+    sum += in.mass * (X_WL[static_cast<std::size_t>(l)] * in.p_LCm);
+  }
+  if (mass) *mass = m;
+  if (m <= 0) throw std::invalid_argument("centerOfMass(): the links have zero total mass");
+  return sum / m;
+}
+
+Eigen::Vector3d centerOfMass(const RobotModel& model, const std::vector<Eigen::Isometry3d>& X_WL) {
+  std::vector<int> all(model.links().size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+  return centerOfMass(model, X_WL, all);
+}
+
+std::vector<int> jointPath(const RobotModel& model, int link) {
+  std::vector<int> path;
+  for (int l = link; l >= 0;) {
+    const int j = model.links().at(static_cast<std::size_t>(l)).parent_joint;
+    if (j < 0) break;
+    if (model.joints()[static_cast<std::size_t>(j)].q_index >= 0) path.push_back(j);
+    l = model.joints()[static_cast<std::size_t>(j)].parent_link;
+  }
+  std::reverse(path.begin(), path.end());
+  return path;
+}
+
+std::vector<int> subtreeLinks(const RobotModel& model, int link) {
+  std::vector<int> out;
+  for (std::size_t l = 0; l < model.links().size(); ++l)
+    if (model.isAncestor(link, static_cast<int>(l))) out.push_back(static_cast<int>(l));
+  return out;
+}
+
+namespace {
+
+/** Linear-velocity (and optionally angular) Jacobian of point p_WP fixed to `link`, given poses. */
+void addPointJacobian(const RobotModel& model, const std::vector<Eigen::Isometry3d>& X_WL, int link,
+                      const Eigen::Vector3d& p_WP, double weight, Eigen::MatrixXd& J,
+                      bool angular) {
+  const Eigen::Vector3d p_WBo = X_WL[static_cast<std::size_t>(model.rootLink())].translation();
+  J.block<3, 3>(0, 0) += weight * Eigen::Matrix3d::Identity();
+  J.block<3, 3>(0, 3) += -weight * skew(p_WP - p_WBo);
+  if (angular) J.block<3, 3>(3, 3) += weight * Eigen::Matrix3d::Identity();
+  for (int ji : jointPath(model, link)) {
+    const Joint& j = model.joints()[static_cast<std::size_t>(ji)];
+    const Eigen::Isometry3d& X_WJ = X_WL[static_cast<std::size_t>(j.child_link)];
+    const Eigen::Vector3d a_W = X_WJ.linear() * j.axis_J;
+    const Eigen::Index c = 6 + j.q_index;
+    if (j.type == JointType::Prismatic) {
+      J.block<3, 1>(0, c) += weight * a_W;
+    } else {
+      J.block<3, 1>(0, c) += weight * a_W.cross(p_WP - X_WJ.translation());
+      if (angular) J.block<3, 1>(3, c) += weight * a_W;
+    }
+  }
+}
+
+}  // namespace
+
+Eigen::MatrixXd frameJacobian(const RobotModel& model, const Eigen::Isometry3d& X_WB,
+                              const Eigen::VectorXd& q, int link, const Eigen::Vector3d& p_LP) {
+  if (link < 0 || static_cast<std::size_t>(link) >= model.links().size())
+    throw std::invalid_argument("frameJacobian(): link index " + std::to_string(link) +
+                                " out of range");
+  const auto X_WL = forwardKinematics(model, X_WB, q);
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(6, 6 + model.nq());
+  addPointJacobian(model, X_WL, link, X_WL[static_cast<std::size_t>(link)] * p_LP, 1.0, J, true);
+  return J;
+}
+
+Eigen::MatrixXd comJacobian(const RobotModel& model, const Eigen::Isometry3d& X_WB,
+                            const Eigen::VectorXd& q) {
+  const auto X_WL = forwardKinematics(model, X_WB, q);
+  const double M = model.totalMass();
+  if (M <= 0) throw std::invalid_argument("comJacobian(): the model has zero total mass");
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(6, 6 + model.nq());
+  for (std::size_t l = 0; l < model.links().size(); ++l) {
+    const Inertial& in = model.links()[l].inertial;
+    if (in.mass == 0) continue;
+    addPointJacobian(model, X_WL, static_cast<int>(l), X_WL[l] * in.p_LCm, in.mass / M, J, false);
+  }
+  return J.topRows(3);
+}
+
+}  // namespace clearstep

@@ -1,0 +1,154 @@
+// Mesh loading through assimp. assimp types stay in this file.
+#include <clearstep/geometry/mesh_io.h>
+
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <sstream>
+#include <stdexcept>
+
+namespace clearstep {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+[[noreturn]] void fail(const std::string& path, const std::string& what) {
+  throw std::runtime_error("loadMesh(): " + path + ": " + what);
+}
+
+bool isCollada(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".dae";
+}
+
+/** COLLADA <unit meter="..."/> scale, read from the file's asset header as ROS tools (rviz)
+ *  do; 1 when absent. assimp puts this factor into the root transform, which we clear. */
+double colladaUnitScale(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string head(16384, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  static const std::regex unit_re(R"(<unit[^>]*\bmeter\s*=\s*["']([^"']+)["'])");
+  std::smatch m;
+  if (!std::regex_search(head, m, unit_re)) return 1.0;
+  double scale = 0;
+  try {
+    std::size_t used = 0;
+    scale = std::stod(m[1].str(), &used);
+    if (used != m[1].str().size()) scale = 0;
+  } catch (const std::exception&) {
+    scale = 0;
+  }
+  if (!(scale > 0) || !std::isfinite(scale))
+    fail(path, "<unit meter=\"" + m[1].str() + "\"> is not a positive number");
+  return scale;
+}
+
+struct Collector {
+  const std::string& path;
+  const MeshLoadLimits& limits;
+  TriangleMesh mesh;
+  std::map<std::array<double, 3>, int> index_of;  // exact-position weld
+  std::size_t dropped_degenerate = 0;
+  std::size_t non_triangles = 0;
+
+  int vertex(const Eigen::Vector3d& p) {
+    if (!p.allFinite()) fail(path, "a vertex coordinate is not finite");
+    const std::array<double, 3> key{p.x(), p.y(), p.z()};
+    auto [it, inserted] = index_of.emplace(key, static_cast<int>(mesh.vertices.size()));
+    if (inserted) mesh.vertices.push_back(p);
+    return it->second;
+  }
+
+  void addMeshes(const aiScene* scene, const aiNode* node, const aiMatrix4x4& X) {
+    for (unsigned k = 0; k < node->mNumMeshes; ++k) {
+      if (node->mMeshes[k] >= scene->mNumMeshes) fail(path, "a node refers to a missing mesh");
+      const aiMesh* m = scene->mMeshes[node->mMeshes[k]];
+      for (unsigned f = 0; f < m->mNumFaces; ++f) {
+        const aiFace& face = m->mFaces[f];
+        if (face.mNumIndices != 3) {
+          ++non_triangles;
+          continue;
+        }
+        std::array<int, 3> t{};
+        for (int c = 0; c < 3; ++c) {
+          const unsigned vi = face.mIndices[c];
+          if (vi >= m->mNumVertices) fail(path, "a face index is out of range");
+          const aiVector3D v = X * m->mVertices[vi];
+          t[static_cast<std::size_t>(c)] = vertex(Eigen::Vector3d(v.x, v.y, v.z));
+        }
+        if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) {
+          ++dropped_degenerate;
+          continue;
+        }
+        mesh.triangles.push_back(t);
+        if (mesh.triangles.size() > limits.max_triangles)
+          fail(path, "more than " + std::to_string(limits.max_triangles) +
+                         " triangles (MeshLoadLimits::max_triangles)");
+      }
+    }
+  }
+
+  void visit(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent) {
+    const aiMatrix4x4 X = parent * node->mTransformation;
+    addMeshes(scene, node, X);
+    for (unsigned c = 0; c < node->mNumChildren; ++c) visit(scene, node->mChildren[c], X);
+  }
+};
+
+}  // namespace
+
+TriangleMesh loadMesh(const std::string& path, const MeshLoadLimits& limits,
+                      std::vector<std::string>* warnings) {
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (ec || !fs::exists(st)) fail(path, "file not found");
+  if (!fs::is_regular_file(st)) fail(path, "not a regular file");
+  const std::uintmax_t bytes = fs::file_size(path, ec);
+  if (ec) fail(path, "cannot read its size: " + ec.message());
+  if (bytes == 0) fail(path, "the file is empty");
+  if (bytes > limits.max_file_bytes)
+    fail(path, std::to_string(bytes) + " bytes exceeds the limit of " +
+                   std::to_string(limits.max_file_bytes) + " (MeshLoadLimits::max_file_bytes)");
+
+  Assimp::Importer importer;
+  // Points and lines are dropped rather than kept as degenerate faces.
+  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  const aiScene* scene =
+      importer.ReadFile(path, aiProcess_Triangulate | aiProcess_SortByPType);
+  if (!scene || !scene->mRootNode || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE)) {
+    const std::string why = importer.GetErrorString();
+    fail(path, "cannot be read as a mesh" + (why.empty() ? std::string() : " (" + why + ")"));
+  }
+  // ROS convention: ignore the root transform (assimp's up-axis conversion), keep the rest.
+  aiMatrix4x4 root;  // identity
+  if (isCollada(path)) {
+    const double s = colladaUnitScale(path);
+    root = aiMatrix4x4(aiVector3D(static_cast<ai_real>(s)), aiQuaternion(), aiVector3D(0, 0, 0));
+  }
+  Collector collector{path, limits, {}, {}, 0, 0};
+  collector.addMeshes(scene, scene->mRootNode, root);
+  for (unsigned c = 0; c < scene->mRootNode->mNumChildren; ++c)
+    collector.visit(scene, scene->mRootNode->mChildren[c], root);
+  if (collector.mesh.triangles.empty()) fail(path, "contains no triangles");
+  if (warnings) {
+    if (collector.dropped_degenerate > 0)
+      warnings->push_back(path + ": dropped " + std::to_string(collector.dropped_degenerate) +
+                          " degenerate triangles");
+    if (collector.non_triangles > 0)
+      warnings->push_back(path + ": ignored " + std::to_string(collector.non_triangles) +
+                          " non-triangle faces");
+  }
+  return std::move(collector.mesh);
+}
+
+}  // namespace clearstep

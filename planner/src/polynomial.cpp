@@ -1,0 +1,262 @@
+#include <clearstep/planner/polynomial.h>
+
+#include "format_number.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+namespace clearstep {
+namespace {
+
+using detail::num;
+
+/** i! / (i - k)!, as a double. */
+double fallingFactorial(int i, int k) {
+  double f = 1;
+  for (int j = 0; j < k; ++j) f *= static_cast<double>(i - j);
+  return f;
+}
+
+/** Horner's rule on |a_k| at |t|: the scale of the rounding error of p(t). */
+double absoluteSum(const std::vector<double>& a, double t) {
+  const double at = std::abs(t);
+  double s = 0;
+  for (std::size_t i = a.size(); i-- > 0;) s = s * at + std::abs(a[i]);
+  return s;
+}
+
+/** -1, 0, +1: the sign of p(t), 0 when |p(t)| is within its rounding bound. */
+int signWithinRounding(const Polynomial& p, double t) {
+  const double v = p.value(t);
+  const double eps = std::numeric_limits<double>::epsilon();
+  const double bound =
+      4.0 * static_cast<double>(p.coefficients().size()) * eps * absoluteSum(p.coefficients(), t);
+  if (std::abs(v) <= bound) return 0;
+  return v > 0 ? 1 : -1;
+}
+
+/** The single root of p in (lo, hi), where p(lo) and p(hi) have strictly opposite signs. */
+double bisect(const Polynomial& p, double lo, double hi, int sign_lo) {
+  for (int it = 0; it < 200; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    if (!(mid > lo && mid < hi)) break;  // adjacent doubles: converged
+    const double v = p.value(mid);
+    if (v == 0) return mid;
+    if ((v > 0) == (sign_lo > 0)) {
+      lo = mid;
+    } else {
+      hi = mid;
+    }
+  }
+  // The end with the smaller |p| is the better estimate.
+  return std::abs(p.value(lo)) <= std::abs(p.value(hi)) ? lo : hi;
+}
+
+/** Roots of a non-zero p in [a, b], a <= b, by monotone splitting (see the header). */
+std::vector<double> rootsRecursive(const Polynomial& p, double a, double b) {
+  std::vector<double> roots;
+  if (p.degree() == 0) return roots;  // a non-zero constant
+  std::vector<double> breaks{a};
+  for (double c : rootsRecursive(p.derivative(), a, b)) {
+    if (c > breaks.back() && c < b) breaks.push_back(c);
+  }
+  if (b > a) breaks.push_back(b);
+  std::vector<int> signs(breaks.size());
+  for (std::size_t i = 0; i < breaks.size(); ++i) signs[i] = signWithinRounding(p, breaks[i]);
+  for (std::size_t i = 0; i < breaks.size(); ++i) {
+    if (signs[i] == 0) roots.push_back(breaks[i]);
+    if (i + 1 < breaks.size() && signs[i] * signs[i + 1] < 0) {
+      roots.push_back(bisect(p, breaks[i], breaks[i + 1], signs[i]));
+    }
+  }
+  std::sort(roots.begin(), roots.end());
+  roots.erase(std::unique(roots.begin(), roots.end()), roots.end());
+  return roots;
+}
+
+void checkInterval(const char* fn, double a, double b) {
+  if (!std::isfinite(a) || !std::isfinite(b) || a > b) {
+    throw std::invalid_argument(std::string(fn) + "(): interval [" + num(a) + ", " + num(b) +
+                                "] must be finite with a <= b");
+  }
+}
+
+}  // namespace
+
+Polynomial::Polynomial() : coefficients_{0.0} {}
+
+Polynomial::Polynomial(std::vector<double> coefficients) : coefficients_(std::move(coefficients)) {
+  for (std::size_t i = 0; i < coefficients_.size(); ++i) {
+    if (!std::isfinite(coefficients_[i])) {
+      throw std::invalid_argument("Polynomial(): coefficient " + std::to_string(i) + " is " +
+                                  num(coefficients_[i]) + ", not finite");
+    }
+  }
+  while (coefficients_.size() > 1 && coefficients_.back() == 0.0) coefficients_.pop_back();
+  if (coefficients_.empty()) coefficients_.push_back(0.0);
+}
+
+bool Polynomial::isZero() const { return coefficients_.size() == 1 && coefficients_[0] == 0.0; }
+
+double Polynomial::value(double t) const {
+  double v = 0;
+  for (std::size_t i = coefficients_.size(); i-- > 0;) v = v * t + coefficients_[i];
+  return v;
+}
+
+double Polynomial::derivativeValue(double t, int k) const {
+  if (k < 0) {
+    throw std::invalid_argument("Polynomial::derivativeValue(): order " + std::to_string(k) +
+                                " is negative");
+  }
+  if (k == 0) return value(t);
+  const int n = degree();
+  if (k > n) return 0.0;
+  double v = 0;
+  for (int i = n; i >= k; --i) v = v * t + coefficients_[i] * fallingFactorial(i, k);
+  return v;
+}
+
+Polynomial Polynomial::derivative(int k) const {
+  if (k < 0) {
+    throw std::invalid_argument("Polynomial::derivative(): order " + std::to_string(k) +
+                                " is negative");
+  }
+  const int n = degree();
+  if (k > n) return Polynomial();
+  std::vector<double> d(static_cast<std::size_t>(n - k + 1));
+  for (int j = 0; j <= n - k; ++j) d[j] = coefficients_[j + k] * fallingFactorial(j + k, k);
+  return Polynomial(std::move(d));
+}
+
+std::vector<double> Polynomial::realRoots(double a, double b) const {
+  checkInterval("Polynomial::realRoots", a, b);
+  if (isZero()) {
+    throw std::invalid_argument("Polynomial::realRoots(): the zero polynomial vanishes on all of [" +
+                                num(a) + ", " + num(b) + "]");
+  }
+  return rootsRecursive(*this, a, b);
+}
+
+Extrema Polynomial::extrema(double a, double b) const {
+  checkInterval("Polynomial::extrema", a, b);
+  std::vector<double> candidates{a};
+  if (degree() >= 2) {
+    for (double c : rootsRecursive(derivative(), a, b)) candidates.push_back(c);
+  }
+  candidates.push_back(b);
+  std::sort(candidates.begin(), candidates.end());
+  Extrema e;
+  e.t_min = e.t_max = candidates.front();
+  e.min = e.max = value(candidates.front());
+  for (double t : candidates) {
+    const double v = value(t);
+    if (v < e.min) {
+      e.min = v;
+      e.t_min = t;
+    }
+    if (v > e.max) {
+      e.max = v;
+      e.t_max = t;
+    }
+  }
+  return e;
+}
+
+// ---------------------------------------------------------------------------------------------
+
+PiecewisePolynomial::PiecewisePolynomial() : knots_{0.0, 0.0}, pieces_{Polynomial()} {}
+
+PiecewisePolynomial::PiecewisePolynomial(std::vector<double> knots, std::vector<Polynomial> pieces)
+    : knots_(std::move(knots)), pieces_(std::move(pieces)) {
+  if (pieces_.empty()) throw std::invalid_argument("PiecewisePolynomial(): no pieces");
+  if (knots_.size() != pieces_.size() + 1) {
+    throw std::invalid_argument("PiecewisePolynomial(): " + std::to_string(knots_.size()) +
+                                " knots for " + std::to_string(pieces_.size()) +
+                                " pieces; need pieces + 1");
+  }
+  for (std::size_t i = 0; i < knots_.size(); ++i) {
+    if (!std::isfinite(knots_[i])) {
+      throw std::invalid_argument("PiecewisePolynomial(): knot " + std::to_string(i) + " is " +
+                                  num(knots_[i]));
+    }
+    if (i > 0 && !(knots_[i] > knots_[i - 1])) {
+      throw std::invalid_argument("PiecewisePolynomial(): knots must increase strictly; knot " +
+                                  std::to_string(i - 1) + " = " + num(knots_[i - 1]) + ", knot " +
+                                  std::to_string(i) + " = " + num(knots_[i]));
+    }
+  }
+}
+
+std::size_t PiecewisePolynomial::pieceIndex(double t) const {
+  if (std::isnan(t)) throw std::invalid_argument("PiecewisePolynomial::pieceIndex(): t is nan");
+  const auto it = std::upper_bound(knots_.begin(), knots_.end(), t);
+  if (it == knots_.begin()) return 0;
+  const auto i = static_cast<std::size_t>(it - knots_.begin()) - 1;
+  return std::min(i, pieces_.size() - 1);
+}
+
+double PiecewisePolynomial::value(double t) const { return derivativeValue(t, 0); }
+
+double PiecewisePolynomial::derivativeValue(double t, int k) const {
+  if (!std::isfinite(t)) {
+    throw std::invalid_argument("PiecewisePolynomial::derivativeValue(): t is " + num(t));
+  }
+  if (k < 0) {
+    throw std::invalid_argument("PiecewisePolynomial::derivativeValue(): order " +
+                                std::to_string(k) + " is negative");
+  }
+  if (t < knots_.front()) return k == 0 ? pieces_.front().value(0.0) : 0.0;
+  if (t > knots_.back()) {
+    const std::size_t n = pieces_.size();
+    return k == 0 ? pieces_.back().value(knots_[n] - knots_[n - 1]) : 0.0;
+  }
+  const std::size_t i = pieceIndex(t);
+  return pieces_[i].derivativeValue(t - knots_[i], k);
+}
+
+PiecewisePolynomial PiecewisePolynomial::derivative(int k) const {
+  if (k < 0) {
+    throw std::invalid_argument("PiecewisePolynomial::derivative(): order " + std::to_string(k) +
+                                " is negative");
+  }
+  std::vector<Polynomial> d;
+  d.reserve(pieces_.size());
+  for (const Polynomial& p : pieces_) d.push_back(p.derivative(k));
+  PiecewisePolynomial result;
+  result.knots_ = knots_;
+  result.pieces_ = std::move(d);
+  return result;
+}
+
+Extrema PiecewisePolynomial::extrema(double ta, double tb) const {
+  checkInterval("PiecewisePolynomial::extrema", ta, tb);
+  const double lo = std::clamp(ta, knots_.front(), knots_.back());
+  const double hi = std::clamp(tb, knots_.front(), knots_.back());
+  bool first = true;
+  Extrema e;
+  for (std::size_t i = 0; i < pieces_.size(); ++i) {
+    const double a = std::max(lo, knots_[i]);
+    const double b = std::min(hi, knots_[i + 1]);
+    if (a > b) continue;
+    const Extrema pe = pieces_[i].extrema(a - knots_[i], b - knots_[i]);
+    const double t_min = std::clamp(pe.t_min + knots_[i], a, b);
+    const double t_max = std::clamp(pe.t_max + knots_[i], a, b);
+    if (first || pe.min < e.min || (pe.min == e.min && t_min < e.t_min)) {
+      e.min = pe.min;
+      e.t_min = t_min;
+    }
+    if (first || pe.max > e.max || (pe.max == e.max && t_max < e.t_max)) {
+      e.max = pe.max;
+      e.t_max = t_max;
+    }
+    first = false;
+  }
+  return e;
+}
+
+}  // namespace clearstep

@@ -1,0 +1,6 @@
+cmake_minimum_required(VERSION 3.20)
+project(clearstep_consumer LANGUAGES CXX)
+find_package(clearstep 0.1 REQUIRED)
+add_executable(clearstep_consumer main.cpp)
+target_link_libraries(clearstep_consumer PRIVATE clearstep::reports)
+target_compile_definitions(clearstep_consumer PRIVATE CLEARSTEP_MESHES_DIR="${clearstep_MESHES_DIR}")
