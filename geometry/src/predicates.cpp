@@ -63,8 +63,7 @@ void requireValidPolygon(const char* function, const std::vector<Point2>& polygo
   for (std::size_t i = 0; i < polygon.size(); ++i) {
     if (!finite(polygon[i])) {
       throw std::invalid_argument(std::string(function) + "(): polygon vertex " +
-                                  std::to_string(i) + " = " + str(polygon[i]) +
-                                  " is not finite");
+                                  std::to_string(i) + " = " + str(polygon[i]) + " is not finite");
     }
   }
 }

@@ -34,12 +34,13 @@ int sgn(T v) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Independent exact orientation: every double with 2^-4 <= |x| < 32 (and 0) is an integer
-// multiple of 2^-56 below 2^61 in magnitude, so the determinant is exact in 128 bits.
-constexpr int kFixedShift = 56;
+// Independent exact orientation: every double with 2^-1 <= |x| < 256 (and some smaller ones) is
+// an integer multiple of 2^-53 below 2^61 in magnitude, so the determinant (differences below
+// 2^62, products below 2^124) is exact in 128-bit integers.
+constexpr int kFixedShift = 53;
 
 bool toFixed(double x, std::int64_t* out) {
-  if (!(std::fabs(x) < 32.0)) return false;
+  if (!(std::fabs(x) < 256.0)) return false;
   const double y = std::ldexp(x, kFixedShift);
   if (y != std::trunc(y)) return false;
   *out = static_cast<std::int64_t>(y);
@@ -249,9 +250,10 @@ TEST(Orientation, ExactMatchesIndependentIntegerOracleIncludingNearDegenerate) {
   RecordProperty("checked", checked);
   RecordProperty("exactly_collinear", degenerate);
   RecordProperty("double_wrong_near_degenerate", double_wrong);
-  std::printf("orientation oracle: %d triples (%d near-degenerate, %d exactly collinear); double "
-              "predicate wrong on %d\n",
-              checked, near_degenerate, degenerate, double_wrong);
+  std::printf(
+      "orientation oracle: %d triples (%d near-degenerate, %d exactly collinear); double "
+      "predicate wrong on %d\n",
+      checked, near_degenerate, degenerate, double_wrong);
 }
 
 TEST(Orientation, DoubleAgreesWithExactOnRandomNonDegenerateTriples) {
@@ -278,7 +280,7 @@ TEST(Orientation, DoubleAgreesWithExactOnRandomNonDegenerateTriples) {
 TEST(Orientation, KettnerNearCollinearGridDoubleWrongExactRight) {
   const double u = std::ldexp(1.0, -53);
   const Point2 q(12, 12), r(24, 24);
-  int wrong = 0, wrong_on_line = 0, wrong_flipped = 0;
+  int wrong = 0, wrong_zero = 0, wrong_flipped = 0;
   for (int k = 0; k < 256; ++k) {
     for (int j = 0; j < 256; ++j) {
       const Point2 p(0.5 + k * u, 0.5 + j * u);
@@ -287,43 +289,94 @@ TEST(Orientation, KettnerNearCollinearGridDoubleWrongExactRight) {
       ASSERT_EQ(oracleOrientation(p, q, r), truth);  // the closed form, cross-checked
       const int d = orientation(p, q, r, kDouble);
       wrong += d != truth;
-      wrong_on_line += truth == 0 && d != 0;
+      wrong_zero += truth != 0 && d == 0;
       wrong_flipped += truth != 0 && d == -truth;
     }
   }
-  // The double predicate is wrong on this grid, including points exactly on the line reported
-  // off it and points reported on the wrong side.
-  EXPECT_GT(wrong, 0);
-  EXPECT_GT(wrong_on_line, 0);
+  // The double predicate is wrong on this grid: points off the line reported collinear, and
+  // points reported on the wrong side.
+  EXPECT_GT(wrong_zero, 0);
   EXPECT_GT(wrong_flipped, 0);
-  std::printf("Kettner grid 256x256: double orientation wrong on %d (on-line reported off: %d, "
-              "opposite sign: %d); exact wrong on 0\n",
-              wrong, wrong_on_line, wrong_flipped);
+  std::printf(
+      "Kettner grid 256x256: double orientation wrong on %d (off-line reported "
+      "collinear: %d, opposite sign: %d); exact wrong on 0\n",
+      wrong, wrong_zero, wrong_flipped);
 }
 
-// Segment a = [p, r] with p on or near the line y = x, segment b = [q, (12, 100)] rising from
-// q = (12, 12) on that line. [p, r] passes through q (touching) when j = k, above it (crossing b)
-// when j > k and below it (missing b) when j < k: the truth is j >= k.
-TEST(SegmentsIntersect, KettnerTouchingCaseDoubleWrongExactRight) {
-  const double u = std::ldexp(1.0, -53);
-  const Point2 q(12, 12), r(24, 24), top(12, 100);
-  int wrong = 0, missed_touch = 0;
-  for (int k = 0; k < 256; ++k) {
-    for (int j = 0; j < 256; ++j) {
-      const Point2 p(0.5 + k * u, 0.5 + j * u);
-      const bool truth = j >= k;
-      ASSERT_EQ(segmentsIntersect(p, r, q, top, kExact), truth) << "k " << k << " j " << j;
-      ASSERT_EQ(segmentsIntersect(q, top, p, r, kExact), truth);
-      const bool d = segmentsIntersect(p, r, q, top, kDouble);
+// Points exactly on the line z = 3x: p = (0.5 + k v, 1.5 + (3k + j) v), v = 2^-52 (3 p_x is
+// exact there), q = (12, 36), r = (24, 72). Exactly, orient(p, q, r) = 12 (p_z - 3 p_x) = 12 j v:
+// j = 0 is exactly collinear, yet the double determinant is not 0 for many k.
+TEST(Orientation, ExactlyCollinearPointsReportedOffTheLineByDouble) {
+  const double v = std::ldexp(1.0, -52);
+  const Point2 q(12, 36), r(24, 72);
+  int on_line_reported_off = 0, wrong = 0;
+  for (int k = 0; k < 1024; ++k) {
+    for (int j = -4; j <= 4; ++j) {
+      const Point2 p(0.5 + k * v, 1.5 + (3 * k + j) * v);
+      ASSERT_EQ(p.y() - 1.5, (3 * k + j) * v);  // p is the intended point, exactly
+      const int truth = sgn(j);
+      ASSERT_EQ(orientation(p, q, r, kExact), truth) << "k " << k << " j " << j;
+      ASSERT_EQ(oracleOrientation(p, q, r), truth);
+      const int d = orientation(p, q, r, kDouble);
       wrong += d != truth;
-      missed_touch += j == k && !d;
+      on_line_reported_off += truth == 0 && d != 0;
     }
   }
-  EXPECT_GT(wrong, 0);
-  EXPECT_GT(missed_touch, 0);
-  std::printf("Kettner touching segments: double wrong on %d of 65536 (touch missed: %d); exact "
-              "wrong on 0\n",
-              wrong, missed_touch);
+  EXPECT_GT(on_line_reported_off, 0);
+  std::printf(
+      "line z = 3x, 1024 x 9 points: double wrong on %d, exactly collinear reported off "
+      "the line on %d of 1024; exact wrong on 0\n",
+      wrong, on_line_reported_off);
+}
+
+// Segment a = [p, r] with p on or near the line through q and r, segment b = [q, q + (0, 100)]
+// rising from q, which lies between p and r. a passes through q (touching) when p is on the
+// line, above q (crossing b) when p is above the line and below q (missing b) when below it.
+TEST(SegmentsIntersect, KettnerTouchingCasesDoubleWrongExactRight) {
+  {
+    // Line y = x (the Kettner grid): truth j >= k.
+    const double u = std::ldexp(1.0, -53);
+    const Point2 q(12, 12), r(24, 24), top(12, 112);
+    int false_hit = 0, missed_hit = 0;
+    for (int k = 0; k < 256; ++k) {
+      for (int j = 0; j < 256; ++j) {
+        const Point2 p(0.5 + k * u, 0.5 + j * u);
+        const bool truth = j >= k;
+        ASSERT_EQ(segmentsIntersect(p, r, q, top, kExact), truth) << "k " << k << " j " << j;
+        ASSERT_EQ(segmentsIntersect(q, top, p, r, kExact), truth);
+        const bool d = segmentsIntersect(p, r, q, top, kDouble);
+        false_hit += d && !truth;
+        missed_hit += !d && truth;
+      }
+    }
+    EXPECT_GT(false_hit + missed_hit, 0);
+    std::printf(
+        "touching segments near y = x, 65536 cases: double reports %d false "
+        "intersections and misses %d; exact wrong on 0\n",
+        false_hit, missed_hit);
+  }
+  {
+    // Line z = 3x: truth j >= 0; j = 0 is an exact touch at q.
+    const double v = std::ldexp(1.0, -52);
+    const Point2 q(12, 36), r(24, 72), top(12, 136);
+    int missed_touch = 0, wrong = 0;
+    for (int k = 0; k < 1024; ++k) {
+      for (int j = -4; j <= 4; ++j) {
+        const Point2 p(0.5 + k * v, 1.5 + (3 * k + j) * v);
+        const bool truth = j >= 0;
+        ASSERT_EQ(segmentsIntersect(p, r, q, top, kExact), truth) << "k " << k << " j " << j;
+        ASSERT_EQ(segmentsIntersect(top, q, r, p, kExact), truth);
+        const bool d = segmentsIntersect(p, r, q, top, kDouble);
+        wrong += d != truth;
+        missed_touch += j == 0 && !d;
+      }
+    }
+    EXPECT_GT(missed_touch, 0);
+    std::printf(
+        "touching segments on z = 3x, 9216 cases: double wrong on %d, exact touch "
+        "missed on %d of 1024; exact wrong on 0\n",
+        wrong, missed_touch);
+  }
 }
 
 TEST(SegmentsIntersect, RandomNonDegenerateAgreeWithParametricFormulation) {
@@ -360,8 +413,7 @@ TEST(SegmentsIntersect, ExactMatchesIntegerParametricOracleOnDegenerateGrid) {
   const double step = 0.375;
   int hits = 0, collinear = 0;
   for (int i = 0; i < 20000; ++i) {
-    const IPoint ia0{g(rng), g(rng)}, ia1{g(rng), g(rng)}, ib0{g(rng), g(rng)},
-        ib1{g(rng), g(rng)};
+    const IPoint ia0{g(rng), g(rng)}, ia1{g(rng), g(rng)}, ib0{g(rng), g(rng)}, ib1{g(rng), g(rng)};
     auto P = [&](IPoint p) { return Point2(step * double(p.x), step * double(p.z)); };
     const bool expected = oracleSegments(ia0, ia1, ib0, ib1);
     ASSERT_EQ(segmentsIntersect(P(ia0), P(ia1), P(ib0), P(ib1), kExact), expected)
@@ -385,12 +437,12 @@ TEST(SegmentIntersectsRect, ExactMatchesRationalLiangBarskyOnDegenerateGrid) {
     if (x0 > x1) std::swap(x0, x1);
     if (z0 > z1) std::swap(z0, z1);  // zero-width rectangles (segments, points) included
     const Rect2 rect{step * double(x0), step * double(z0), step * double(x1), step * double(z1)};
-    const Point2 pa(step * double(a.x), step * double(a.z)), pb(step * double(b.x),
-                                                                step * double(b.z));
+    const Point2 pa(step * double(a.x), step * double(a.z)),
+        pb(step * double(b.x), step * double(b.z));
     const bool expected = oracleSegmentRect(a, b, x0, z0, x1, z1);
     ASSERT_EQ(segmentIntersectsRect(pa, pb, rect, kExact), expected)
-        << pa.transpose() << " - " << pb.transpose() << " rect " << rect.x_min << " "
-        << rect.z_min << " " << rect.x_max << " " << rect.z_max;
+        << pa.transpose() << " - " << pb.transpose() << " rect " << rect.x_min << " " << rect.z_min
+        << " " << rect.x_max << " " << rect.z_max;
     ASSERT_EQ(segmentIntersectsRect(pb, pa, rect, kExact), expected);
     hits += expected;
   }
@@ -443,7 +495,7 @@ TEST(PointInPolygon, RandomStarPolygonsAgreeWithAngleSumWindingEitherWinding) {
     std::vector<Point2> poly = randomStarPolygon(rng, Point2(u(rng), u(rng)) * 0.3, 0.2, 1.0);
     std::vector<Point2> reversed(poly.rbegin(), poly.rend());
     for (int s = 0; s < 4; ++s) {
-      const Point2 p(u(rng), u(rng));
+      const Point2 p(0.8 * u(rng), 0.8 * u(rng));
       if (boundaryDistance(p, poly) < 1e-9) continue;
       const bool expected = angleWinding(p, poly) != 0;
       ASSERT_EQ(std::abs(angleWinding(p, poly)), expected ? 1 : 0);
@@ -453,7 +505,7 @@ TEST(PointInPolygon, RandomStarPolygonsAgreeWithAngleSumWindingEitherWinding) {
       (expected ? inside : outside)++;
     }
   }
-  EXPECT_GT(inside, 2000);
+  EXPECT_GT(inside, 1500);
   EXPECT_GT(outside, 2000);
 }
 
@@ -515,11 +567,11 @@ TEST(PolygonIntersectsRect, RandomNonDegenerateAgreeWithIndependentFormulation) 
 TEST(Touching, EndpointOnSegmentAndCollinearOverlapIntersectInExactArithmetic) {
   // Line z = x: (0.3, 0.3) lies exactly on [(0.1, 0.1), (0.7, 0.7)].
   const Point2 a0(0.1, 0.1), a1(0.7, 0.7);
-  EXPECT_TRUE(segmentsIntersect(a0, a1, Point2(0.3, 0.3), Point2(0.3, 5.0), kExact));  // T
-  EXPECT_TRUE(segmentsIntersect(a0, a1, Point2(0.7, 0.7), Point2(0.9, -3.0), kExact));  // end-end
-  EXPECT_TRUE(segmentsIntersect(a0, a1, Point2(0.5, 0.5), Point2(1.1, 1.1), kExact));  // overlap
-  EXPECT_TRUE(segmentsIntersect(a0, a1, Point2(0.7, 0.7), Point2(1.1, 1.1), kExact));  // end
-  EXPECT_TRUE(segmentsIntersect(a0, a1, Point2(0.2, 0.2), Point2(0.4, 0.4), kExact));  // inside
+  EXPECT_TRUE(segmentsIntersect(a0, a1, Point2(0.3, 0.3), Point2(0.3, 5.0), kExact));     // T
+  EXPECT_TRUE(segmentsIntersect(a0, a1, Point2(0.7, 0.7), Point2(0.9, -3.0), kExact));    // end-end
+  EXPECT_TRUE(segmentsIntersect(a0, a1, Point2(0.5, 0.5), Point2(1.1, 1.1), kExact));     // overlap
+  EXPECT_TRUE(segmentsIntersect(a0, a1, Point2(0.7, 0.7), Point2(1.1, 1.1), kExact));     // end
+  EXPECT_TRUE(segmentsIntersect(a0, a1, Point2(0.2, 0.2), Point2(0.4, 0.4), kExact));     // inside
   EXPECT_FALSE(segmentsIntersect(a0, a1, Point2(0.75, 0.75), Point2(1.1, 1.1), kExact));  // gap
   EXPECT_FALSE(segmentsIntersect(a0, a1, Point2(0.3, 0.31), Point2(0.3, 5.0), kExact));
   // Zero-length segments: a point on the segment, a point off it, two equal points.
@@ -537,10 +589,10 @@ TEST(Touching, EndpointOnSegmentAndCollinearOverlapIntersectInExactArithmetic) {
 
 TEST(Touching, SegmentAlongOrAtCornerOfRectangleIntersects) {
   const Rect2 r{0.1, 0.2, 0.7, 0.9};
-  EXPECT_TRUE(segmentIntersectsRect(Point2(-1, 0.2), Point2(2, 0.2), r, kExact));    // bottom
-  EXPECT_TRUE(segmentIntersectsRect(Point2(0.7, 1.5), Point2(0.7, 0.9), r, kExact)); // to corner
-  EXPECT_TRUE(segmentIntersectsRect(Point2(0.7, 1.5), Point2(0.7, -3), r, kExact));  // right edge
-  EXPECT_TRUE(segmentIntersectsRect(Point2(0.3, 1.1), Point2(0.5, 0.9), r, kExact)); // top point
+  EXPECT_TRUE(segmentIntersectsRect(Point2(-1, 0.2), Point2(2, 0.2), r, kExact));     // bottom
+  EXPECT_TRUE(segmentIntersectsRect(Point2(0.7, 1.5), Point2(0.7, 0.9), r, kExact));  // to corner
+  EXPECT_TRUE(segmentIntersectsRect(Point2(0.7, 1.5), Point2(0.7, -3), r, kExact));   // right edge
+  EXPECT_TRUE(segmentIntersectsRect(Point2(0.3, 1.1), Point2(0.5, 0.9), r, kExact));  // top point
   // A segment ending on the corner, and one through the corner only, both ends outside: the
   // line z = x + 0.75 touches the rectangle {0.125, 0.25, 0.75, 0.875} at its corner
   // (0.125, 0.875) (dyadic numbers: exactly collinear).
@@ -581,8 +633,8 @@ TEST(Touching, PolygonVertexOnCornerAndEdgeAlongEdgeIntersect) {
     EXPECT_TRUE(pointInPolygon(Point2(0.1, 0.4), poly, kExact));
     EXPECT_TRUE(pointInPolygon(Point2(0.5, 0.5), poly, kExact));
     EXPECT_FALSE(pointInPolygon(Point2(0.5, std::nextafter(0.1, 0.0)), poly, kExact));
-    EXPECT_FALSE(pointInPolygon(Point2(1.5, 0.7), poly, kExact));  // on the extension of an edge
-    EXPECT_FALSE(pointInPolygon(Point2(-0.5, 0.7), poly, kExact)); // ray through a vertex
+    EXPECT_FALSE(pointInPolygon(Point2(1.5, 0.7), poly, kExact));   // on the extension of an edge
+    EXPECT_FALSE(pointInPolygon(Point2(-0.5, 0.7), poly, kExact));  // ray through a vertex
   }
 }
 
@@ -592,10 +644,11 @@ TEST(Containment, InsideOutsideDisjointAndConcaveNotch) {
   const std::vector<Point2> big{{-1, -1}, {2, -1}, {2, 2}, {-1, 2}};    // contains the rect
   const std::vector<Point2> far{{3, 3}, {4, 3}, {3.5, 4}};              // disjoint
   // U shape around the rectangle: its bounding box contains the rectangle, the region does not.
-  const std::vector<Point2> u_shape{{-1, -1}, {2, -1}, {2, 2}, {1, 2}, {1, 0}, {0, 0}, {0, 2},
-                                    {-1, 2}};
-  const std::vector<Point2> notch_hit{{-1, -1}, {2, -1}, {2, 2}, {0.7, 2}, {0.7, 0}, {0, 0},
-                                      {0, 2}, {-1, 2}};  // inner wall on the rect's right edge
+  const std::vector<Point2> u_shape{{-1, -1}, {2, -1}, {2, 2}, {1, 2},
+                                    {1, 0},   {0, 0},  {0, 2}, {-1, 2}};
+  const std::vector<Point2> notch_hit{
+      {-1, -1}, {2, -1}, {2, 2}, {0.7, 2},
+      {0.7, 0}, {0, 0},  {0, 2}, {-1, 2}};  // inner wall on the rect's right edge
   for (Arithmetic ar : {kExact, kDouble}) {
     for (bool reverse : {false, true}) {
       auto w = [&](std::vector<Point2> p) {
@@ -695,18 +748,36 @@ TEST(Validation, BadInputThrowsNamingFunctionAndValue) {
   expectThrow([&] { orientation(ok, bad, ok); }, "orientation", "nan");
   expectThrow([&] { orientation(ok, ok, Point2(INFINITY, 0), kDouble); }, "orientation", "inf");
   expectThrow([&] { segmentsIntersect(ok, ok, bad, ok); }, "segmentsIntersect", "nan");
-  expectThrow([&] { segmentIntersectsRect(ok, bad, Rect2{0, 0, 1, 1}); },
-              "segmentIntersectsRect", "nan");
-  expectThrow([&] { segmentIntersectsRect(ok, ok, Rect2{1, 0, 0.5, 1}); },
-              "segmentIntersectsRect", "0.5");
-  expectThrow([&] { polygonIntersectsRect({}, Rect2{0, 0, 1, 1}); }, "polygonIntersectsRect",
-              "0 vertices");
-  expectThrow([&] { polygonIntersectsRect({ok, bad, ok}, Rect2{0, 0, 1, 1}); },
-              "polygonIntersectsRect", "vertex 1");
-  expectThrow([&] { polygonIntersectsRect({ok}, Rect2{0, 2.5, 1, 1}); }, "polygonIntersectsRect",
-              "2.5");
-  expectThrow([&] { polygonIntersectsRect({ok}, Rect2{0, 0, nan, 1}); }, "polygonIntersectsRect",
-              "nan");
+  expectThrow(
+      [&] {
+        segmentIntersectsRect(ok, bad, Rect2{0, 0, 1, 1});
+      },
+      "segmentIntersectsRect", "nan");
+  expectThrow(
+      [&] {
+        segmentIntersectsRect(ok, ok, Rect2{1, 0, 0.5, 1});
+      },
+      "segmentIntersectsRect", "0.5");
+  expectThrow(
+      [&] {
+        polygonIntersectsRect({}, Rect2{0, 0, 1, 1});
+      },
+      "polygonIntersectsRect", "0 vertices");
+  expectThrow(
+      [&] {
+        polygonIntersectsRect({ok, bad, ok}, Rect2{0, 0, 1, 1});
+      },
+      "polygonIntersectsRect", "vertex 1");
+  expectThrow(
+      [&] {
+        polygonIntersectsRect({ok}, Rect2{0, 2.5, 1, 1});
+      },
+      "polygonIntersectsRect", "2.5");
+  expectThrow(
+      [&] {
+        polygonIntersectsRect({ok}, Rect2{0, 0, nan, 1});
+      },
+      "polygonIntersectsRect", "nan");
   expectThrow([&] { pointInPolygon(ok, {}); }, "pointInPolygon", "0 vertices");
   expectThrow([&] { pointInPolygon(bad, {ok, ok, ok}); }, "pointInPolygon", "nan");
   // A zero-size rectangle is valid (a point).

@@ -1,0 +1,111 @@
+#include <clearstep/planner/waist_trajectory.h>
+
+#include "format_number.h"
+#include "rest_to_rest.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace clearstep {
+namespace {
+
+using detail::num;
+
+void checkPoint(const char* fn, const char* name, const Eigen::Vector3d& p) {
+  if (!p.allFinite()) {
+    throw std::invalid_argument(std::string(fn) + "(): " + name + " (" + num(p.x()) + ", " +
+                                num(p.y()) + ", " + num(p.z()) + ") m is not finite");
+  }
+}
+
+}  // namespace
+
+std::array<Eigen::Vector3d, 4> equalRatioWaistPoints(const Eigen::Vector3d& p1,
+                                                     const Eigen::Vector3d& p4,
+                                                     const std::array<Eigen::Vector2d, 4>& foot_xz) {
+  checkPoint("equalRatioWaistPoints", "p1", p1);
+  checkPoint("equalRatioWaistPoints", "p4", p4);
+  std::array<double, 3> length{};
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (!foot_xz[i].allFinite() || !foot_xz[i + 1].allFinite()) {
+      throw std::invalid_argument("equalRatioWaistPoints(): foot point f" +
+                                  std::to_string(foot_xz[i].allFinite() ? i + 2 : i + 1) +
+                                  " is not finite");
+    }
+    length[i] = (foot_xz[i + 1] - foot_xz[i]).norm();
+    if (!(length[i] > 0)) {
+      throw std::invalid_argument("equalRatioWaistPoints(): foot points f" +
+                                  std::to_string(i + 1) + " and f" + std::to_string(i + 2) +
+                                  " coincide at (" + num(foot_xz[i].x()) + ", " +
+                                  num(foot_xz[i].y()) + ") m");
+    }
+  }
+  const double total = length[0] + length[1] + length[2];
+  const Eigen::Vector3d d = p4 - p1;
+  return {p1, p1 + (length[0] / total) * d, p1 + ((length[0] + length[1]) / total) * d, p4};
+}
+
+WaistTrajectory makeEqualRatioWaistTrajectory(const Eigen::Vector3d& p1, const Eigen::Vector3d& p4,
+                                              const FootTrajectory& foot) {
+  const std::array<Eigen::Vector3d, 4> p =
+      equalRatioWaistPoints(p1, p4, controlPolylineXZ(foot.control_points));
+  WaistTrajectory traj;
+  traj.control_points.assign(p.begin(), p.end());
+  traj.knots.assign(foot.knots.begin(), foot.knots.end());
+  std::array<double, 4> c{};
+  for (std::size_t i = 0; i < 4; ++i) c[i] = p[i].x();
+  traj.x = fitQuarticCubicQuartic(c, foot.knots);
+  for (std::size_t i = 0; i < 4; ++i) c[i] = p[i].y();
+  traj.y = fitQuarticCubicQuartic(c, foot.knots);
+  for (std::size_t i = 0; i < 4; ++i) c[i] = p[i].z();
+  traj.z = fitQuarticCubicQuartic(c, foot.knots);
+  return traj;
+}
+
+PiecewisePolynomial fitTwoQuartics(const std::array<double, 3>& values,
+                                   const std::array<double, 3>& knots) {
+  return detail::fitRestToRest("fitTwoQuartics", std::vector<double>(values.begin(), values.end()),
+                               std::vector<double>(knots.begin(), knots.end()), {4, 4});
+}
+
+WaistTrajectory makeP0WaistTrajectory(const Eigen::Vector3d& p_start, const Eigen::Vector3d& p0,
+                                      const Eigen::Vector3d& p_end, double t_start,
+                                      double duration, const P0WaistOptions& options) {
+  const char* fn = "makeP0WaistTrajectory";
+  checkPoint(fn, "p_start", p_start);
+  checkPoint(fn, "p0", p0);
+  checkPoint(fn, "p_end", p_end);
+  if (!std::isfinite(t_start) || !std::isfinite(duration) || !(duration > 0)) {
+    throw std::invalid_argument("makeP0WaistTrajectory(): t_start " + num(t_start) +
+                                " s, duration " + num(duration) +
+                                " s; need finite values and duration > 0");
+  }
+  const double f = options.p0_time_fraction;
+  if (!(f > 0 && f < 1)) {
+    throw std::invalid_argument("makeP0WaistTrajectory(): p0_time_fraction " + num(f) +
+                                " must be in (0, 1)");
+  }
+  const std::array<double, 3> knots{t_start, t_start + f * duration, t_start + duration};
+  WaistTrajectory traj;
+  traj.control_points = {p_start, p0, p_end};
+  traj.knots.assign(knots.begin(), knots.end());
+  traj.x = fitTwoQuartics({p_start.x(), p0.x(), p_end.x()}, knots);
+  traj.y = fitTwoQuartics({p_start.y(), p0.y(), p_end.y()}, knots);
+  traj.z = fitTwoQuartics({p_start.z(), p0.z(), p_end.z()}, knots);
+  return traj;
+}
+
+Eigen::Vector3d raisedMidpoint(const Eigen::Vector3d& p4, const Eigen::Vector3d& p1_prime,
+                               double raise) {
+  checkPoint("raisedMidpoint", "p4", p4);
+  checkPoint("raisedMidpoint", "p1_prime", p1_prime);
+  if (!std::isfinite(raise)) {
+    throw std::invalid_argument("raisedMidpoint(): raise " + num(raise) + " m is not finite");
+  }
+  Eigen::Vector3d m = 0.5 * (p4 + p1_prime);
+  m.z() += raise;
+  return m;
+}
+
+}  // namespace clearstep
