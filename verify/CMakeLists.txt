@@ -1,9 +1,20 @@
-# clearstep::verify: certified verification and repair (issue 4; an interface target until then)
-# and the `clearstep` command line (verify/cli).
-add_library(clearstep_verify INTERFACE)
+# clearstep::verify: certified verification and repair; verify/cli holds the `clearstep` tool.
+find_package(fcl REQUIRED)
+find_package(Qhull REQUIRED)
+file(GLOB CLEARSTEP_VERIFY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(clearstep_verify ${CLEARSTEP_VERIFY_SOURCES})
 add_library(clearstep::verify ALIAS clearstep_verify)
-set_target_properties(clearstep_verify PROPERTIES EXPORT_NAME verify)
-target_link_libraries(clearstep_verify INTERFACE clearstep::planner)
-install(TARGETS clearstep_verify EXPORT clearstepTargets)
+set_target_properties(clearstep_verify PROPERTIES EXPORT_NAME verify OUTPUT_NAME clearstep_verify)
+target_include_directories(clearstep_verify PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(clearstep_verify
+  PUBLIC clearstep::planner
+  PRIVATE clearstep_warnings fcl Qhull::qhull_r CGAL::CGAL)
+target_compile_definitions(clearstep_verify PRIVATE CLEARSTEP_VERSION="${PROJECT_VERSION}")
+install(TARGETS clearstep_verify EXPORT clearstepTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 add_subdirectory(cli)

@@ -4,6 +4,7 @@
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <assimp/version.h>
 
 #include <array>
 #include <cmath>
@@ -149,6 +150,11 @@ TriangleMesh loadMesh(const std::string& path, const MeshLoadLimits& limits,
                           " non-triangle faces");
   }
   return std::move(collector.mesh);
+}
+
+std::string assimpVersion() {
+  return std::to_string(aiGetVersionMajor()) + "." + std::to_string(aiGetVersionMinor()) + "." +
+         std::to_string(aiGetVersionPatch());
 }
 
 }  // namespace clearstep

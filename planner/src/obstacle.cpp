@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -53,12 +54,16 @@ class FieldTracker : public nlohmann::json_sax<json> {
  public:
   std::string error;      ///< empty when the text parsed
   std::string duplicate;  ///< a top-level field that appears twice
+  std::map<std::string, std::string> written;  ///< top-level floating fields as written
 
   bool null() override { return value(); }
   bool boolean(bool) override { return value(); }
   bool number_integer(number_integer_t) override { return value(); }
   bool number_unsigned(number_unsigned_t) override { return value(); }
-  bool number_float(number_float_t, const string_t&) override { return value(); }
+  bool number_float(number_float_t, const string_t& text) override {
+    if (stack_.size() == 1 && pending_) written[key_] = text;
+    return value();
+  }
   bool string(string_t&) override { return value(); }
   bool binary(binary_t&) override { return value(); }
   bool start_object(std::size_t) override {
@@ -149,8 +154,14 @@ Obstacle parse(const std::string& text, const std::string& label, const char* fn
            std::string(v.type_name()) + " " + shortDump(v));
     }
     const double value = v.get<double>();
-    const std::string problem = sizeProblem(value);
-    if (!problem.empty()) fail(std::string("field \"") + field + "\": " + problem);
+    std::string problem = sizeProblem(value);
+    if (!problem.empty()) {
+      const auto w = tracker.written.find(field);
+      if (w != tracker.written.end() && w->second != num(value)) {
+        problem += " (written " + w->second + ")";
+      }
+      fail(std::string("field \"") + field + "\": " + problem);
+    }
     return value;
   };
   Obstacle o;

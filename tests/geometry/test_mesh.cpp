@@ -21,6 +21,8 @@
 #include <string>
 #include <vector>
 
+#include <unistd.h>
+
 namespace clearstep {
 namespace {
 
@@ -164,7 +166,7 @@ TEST(MeshTransform, MirroringScaleKeepsPositiveVolumeAndOrientation) {
   TriangleMesh m = makeCylinder(0.05, 0.2, 10);
   append(m, transformed(makeBox({0.1, 0.05, 0.02}), pose({0, 0, 0}, {0.1, 0.05, 0})));
   const double v = signedVolume(m);
-  for (const Vector3d s : {Vector3d(-1, 1, 1), Vector3d(1, -2, 1), Vector3d(-1, -1, -1),
+  for (const Vector3d& s : {Vector3d(-1, 1, 1), Vector3d(1, -2, 1), Vector3d(-1, -1, -1),
                            Vector3d(-1, -1, 1), Vector3d(2, 3, 4)}) {
     const TriangleMesh t = scaled(m, s);
     EXPECT_NEAR(signedVolume(t), v * std::abs(s.x() * s.y() * s.z()), 1e-15) << s.transpose();
@@ -237,11 +239,8 @@ TEST(MeshTopology, CraftedMeshes) {
 
   // Non-manifold: two tetrahedra sharing the edge (0, 1) only: four triangles on that edge.
   TriangleMesh two = tet;
-  TriangleMesh other;
-  other.vertices = {{0, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 0, -1}};
-  other.triangles = {{0, 1, 2}, {0, 3, 1}, {0, 2, 3}, {1, 3, 2}};
-  append(two, other);
-  two.triangles.back();
+  // The half turn about x keeps vertices 0 and 1 and puts the copy in y <= 0, z <= 0.
+  append(two, scaled(tet, {1, -1, -1}));
   // Weld the shared edge: re-point the second tetrahedron's 0 and 1 to the first's.
   for (std::size_t k = 4; k < two.triangles.size(); ++k)
     for (int& i : two.triangles[k]) {
@@ -448,7 +447,7 @@ TEST(TriangleDistance, ClosedFormCases) {
   EXPECT_NEAR(r.distance, h, 1e-15);
   EXPECT_NEAR((r.p_A - Vector3d(0.3, 0, 0)).norm(), 0, 1e-15);
   EXPECT_NEAR((r.p_B - Vector3d(0.3, 0, h)).norm(), 0, 1e-15);
-  // Edge beside edge, skew at 45 degrees in parallel planes: still the plane gap.
+  // A triangle leaving the edge's end at 45 degrees: its lowest vertex is the closest point.
   const Triangle3 skew = tri({0, 0, h}, {1, 1, h}, {1, 1, h + 1});
   EXPECT_NEAR(triangleDistance(lower, skew).distance, h, 1e-15);
   // Coplanar, disjoint: the gap between the facing edges.
@@ -462,8 +461,9 @@ TEST(TriangleDistance, ClosedFormCases) {
 }
 
 TEST(TriangleDistance, IntersectingPairsGiveZeroWithACommonPoint) {
-  // Piercing: an edge of B passes through the interior of A, no vertex or edge of either
-  // touches the other (the feature-pair minimum alone would be positive).
+  // Piercing: an edge of B passes through the interior of A and an edge of A through B; no
+  // vertex or edge of one touches a vertex or edge of the other (the minimum over the fifteen
+  // feature pairs alone would be about 0.36).
   const Triangle3 a = tri({-1, -1, 0}, {1, -1, 0}, {0, 1, 0});
   const Triangle3 b = tri({0, -0.2, -0.5}, {0, -0.2, 0.5}, {0, -3, 0});
   EXPECT_TRUE(trianglesIntersect(a, b));
@@ -568,8 +568,8 @@ TEST(MeshDistance, BoxesAtKnownGaps) {
   EXPECT_NEAR(d.distance, 0.05, 1e-15);
   EXPECT_FALSE(d.intersecting);
   EXPECT_NEAR(d.p_WB.x() - d.p_WA.x(), 0.05, 1e-15);
-  // Corner first: B turned 45 degrees about z and y so that an edge faces A; the edge at
-  // distance 0.1 * sqrt(2) from B's centre along x.
+  // Edge first: B turned 45 degrees about z so that a vertical edge faces A, at 0.1 sqrt(2)
+  // from B's centre along x.
   d = meshDistance(box, I, box, pose({0, 0, kPi / 4}, {0.1 + 0.1 * std::sqrt(2.0) + 0.03, 0, 0}));
   EXPECT_NEAR(d.distance, 0.03, 1e-14);
   // Overlapping.

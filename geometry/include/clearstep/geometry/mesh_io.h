@@ -32,4 +32,7 @@ void writeStl(const TriangleMesh& mesh, const std::string& path, const std::stri
  *  round-trips to the same doubles. @throws std::runtime_error when it cannot be written. */
 void writeCollada(const TriangleMesh& mesh, const std::string& path, const std::string& name);
 
+/** The version of the assimp library meshes are read with ("5.2.5"), for provenance. */
+std::string assimpVersion();
+
 } // namespace clearstep

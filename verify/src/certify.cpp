@@ -1,0 +1,449 @@
+#include "certify.h"
+
+#include "exact.h"
+
+#include <clearstep/geometry/kinematics.h>
+#include <clearstep/geometry/mesh_distance.h>
+
+#include <fcl/narrowphase/collision_object.h>
+#include <fcl/narrowphase/distance.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace clearstep::detail {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+/** GJK on the hulls converges to within its tolerance from above; subtract it (twice, plus a
+ *  rounding allowance) so the hull distance stays a lower bound. */
+constexpr double kGjkTolerance = 1e-7;
+constexpr double kGjkGuard = 2 * kGjkTolerance + 1e-9;
+/** FCL's triangle distances are exact up to rounding; keep a small guard. */
+constexpr double kMeshGuard = 1e-9;
+
+fcl::Transform3d toFcl(const Eigen::Isometry3d& X) {
+  fcl::Transform3d T = fcl::Transform3d::Identity();
+  T.linear() = X.linear();
+  T.translation() = X.translation();
+  return T;
+}
+
+double overlap(double a0, double a1, const std::vector<std::pair<double, double>>& spans) {
+  double s = 0;
+  for (const auto& [b0, b1] : spans) s += std::max(0.0, std::min(a1, b1) - std::max(a0, b0));
+  return s;
+}
+
+bool inSpans(double t, const std::vector<std::pair<double, double>>& spans) {
+  for (const auto& [b0, b1] : spans)
+    if (t >= b0 && t <= b1) return true;
+  return false;
+}
+
+std::vector<std::pair<double, double>> complementOf(
+    const std::vector<std::pair<double, double>>& excluded, double t0, double t1) {
+  std::vector<std::pair<double, double>> out;
+  double cur = t0;
+  for (const auto& [a, b] : excluded) {
+    if (a > cur) out.emplace_back(cur, a);
+    cur = std::max(cur, b);
+  }
+  if (cur < t1) out.emplace_back(cur, t1);
+  return out;
+}
+
+std::string fmt(double v, int prec = 6) {
+  std::ostringstream s;
+  s.precision(prec);
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+BodyDistance meshDistanceFcl(const BodyGeometry& a, const Eigen::Isometry3d& X_WA,
+                             const BodyGeometry& b, const Eigen::Isometry3d& X_WB) {
+  fcl::CollisionObjectd oa(a.bvh, toFcl(X_WA)), ob(b.bvh, toFcl(X_WB));
+  fcl::DistanceRequestd req(true);
+  fcl::DistanceResultd res;
+  fcl::distance(&oa, &ob, req, res);
+  BodyDistance out;
+  out.distance = std::max(0.0, res.min_distance);
+  out.triangle_a = static_cast<int>(res.b1);
+  out.triangle_b = static_cast<int>(res.b2);
+  if (res.b1 >= 0 && res.b2 >= 0 && static_cast<std::size_t>(res.b1) < a.mesh.triangles.size() &&
+      static_cast<std::size_t>(res.b2) < b.mesh.triangles.size()) {
+    auto posed = [](const BodyGeometry& g, const Eigen::Isometry3d& X, int t) {
+      const auto& tri = g.mesh.triangles[static_cast<std::size_t>(t)];
+      return Triangle3{X * g.mesh.vertices[static_cast<std::size_t>(tri[0])],
+                       X * g.mesh.vertices[static_cast<std::size_t>(tri[1])],
+                       X * g.mesh.vertices[static_cast<std::size_t>(tri[2])]};
+    };
+    const TriangleDistance td =
+        triangleDistance(posed(a, X_WA, out.triangle_a), posed(b, X_WB, out.triangle_b));
+    out.p_WA = td.p_A;
+    out.p_WB = td.p_B;
+  }
+  return out;
+}
+
+double hullDistanceLowerBound(const BodyGeometry& a, const Eigen::Isometry3d& X_WA,
+                              const BodyGeometry& b, const Eigen::Isometry3d& X_WB) {
+  if (!a.hull || !b.hull) return -1;
+  fcl::CollisionObjectd oa(a.hull, toFcl(X_WA)), ob(b.hull, toFcl(X_WB));
+  fcl::DistanceRequestd req;
+  req.gjk_solver_type = fcl::GST_INDEP;
+  req.distance_tolerance = kGjkTolerance;
+  fcl::DistanceResultd res;
+  fcl::distance(&oa, &ob, req, res);
+  if (!std::isfinite(res.min_distance)) return 0;  // fail closed: no bound
+  return std::max(0.0, res.min_distance - kGjkGuard);
+}
+
+double floorDistance(const BodyGeometry& a, const Eigen::Isometry3d& X_WA, int* vertex) {
+  double z = kInf;
+  const Eigen::RowVector3d r = X_WA.linear().row(2);
+  const double tz = X_WA.translation().z();
+  for (std::size_t i = 0; i < a.hull_vertices.size(); ++i) {
+    const double zi = r.dot(a.hull_vertices[i]) + tz;
+    if (zi < z) {
+      z = zi;
+      if (vertex) *vertex = static_cast<int>(i);
+    }
+  }
+  return z;
+}
+
+std::vector<PairSpec> collisionPairs(const Plan& plan, const RobotModel& model,
+                                     const RobotProfile& profile, const CollisionModel& cm,
+                                     const VerifyOptions& options) {
+  const double t0 = plan.startTime(), t1 = plan.endTime();
+  const std::vector<std::pair<double, double>> all{{t0, t1}};
+  std::vector<PairSpec> pairs;
+  // Stance intervals per foot link.
+  const int right_foot = model.linkIndex(profile.right_leg.foot_link);
+  const int left_foot = model.linkIndex(profile.left_leg.foot_link);
+  std::vector<std::pair<double, double>> right_stance, left_stance;
+  for (const SupportInterval& s : plan.support()) {
+    if (s.support != Support::Left) right_stance.emplace_back(s.t_begin, s.t_end);
+    if (s.support != Support::Right) left_stance.emplace_back(s.t_begin, s.t_end);
+  }
+  for (std::size_t i = 0; i < cm.links.size(); ++i) {
+    const int link = cm.links[i].link;
+    if (options.check_obstacles)
+      for (std::size_t o = 0; o < cm.obstacles.size(); ++o)
+        pairs.push_back({CheckKind::Obstacle, static_cast<int>(i), static_cast<int>(o),
+                         options.obstacle_margin_m, all});
+    if (options.check_floor) {
+      auto spans = all;
+      if (link == right_foot) spans = complementOf(right_stance, t0, t1);
+      if (link == left_foot) spans = complementOf(left_stance, t0, t1);
+      if (!spans.empty())
+        pairs.push_back({CheckKind::Floor, static_cast<int>(i), -1, -options.floor_tolerance_m, spans});
+    }
+    if (options.check_self)
+      for (std::size_t k = i + 1; k < cm.links.size(); ++k)
+        if (!isExcludedPair(profile, cm.links[i].name, cm.links[k].name))
+          pairs.push_back({CheckKind::SelfCollision, static_cast<int>(i), static_cast<int>(k),
+                           options.self_margin_m, all});
+  }
+  return pairs;
+}
+
+namespace {
+
+struct Accumulator {
+  PairResult result;
+  double certified_time = 0;
+  std::vector<Violation> violations;
+};
+
+struct Node {
+  double ta, tb;
+  int depth;
+  std::vector<int> pending;
+};
+
+class Certifier {
+ public:
+  Certifier(const Plan& plan, const RobotModel& model, const CollisionModel& cm,
+            const PlanModelMap& map, const std::vector<PairSpec>& pairs, const VerifyOptions& opt)
+      : plan_(plan), model_(model), cm_(cm), map_(map), pairs_(pairs), opt_(opt) {
+    acc_.resize(pairs.size());
+    for (std::size_t p = 0; p < pairs.size(); ++p) {
+      PairResult& r = acc_[p].result;
+      const PairSpec& s = pairs[p];
+      r.kind = s.kind;
+      r.a = cm.links[static_cast<std::size_t>(s.body_a)].name;
+      r.b = s.kind == CheckKind::Floor       ? "floor"
+            : s.kind == CheckKind::Obstacle ? cm.obstacles[static_cast<std::size_t>(s.body_b)].name
+                                            : cm.links[static_cast<std::size_t>(s.body_b)].name;
+      r.margin = s.margin;
+      r.min_distance = kInf;
+      r.certified_lower_bound = kInf;
+      for (const auto& [a, b] : s.spans) r.checked_duration += b - a;
+    }
+  }
+
+  CertificationResult run() {
+    std::vector<Node> stack;
+    Node root{plan_.startTime(), plan_.endTime(), 0, {}};
+    for (std::size_t p = 0; p < pairs_.size(); ++p) root.pending.push_back(static_cast<int>(p));
+    stack.push_back(std::move(root));
+    while (!stack.empty()) {
+      Node node = std::move(stack.back());
+      stack.pop_back();
+      process(node, stack);
+    }
+    CertificationResult out;
+    out.nodes = nodes_;
+    out.exact = exact_;
+    out.clearance = std::move(clearance_);
+    std::sort(out.clearance.begin(), out.clearance.end(),
+              [](const ClearanceSample& a, const ClearanceSample& b) { return a.t < b.t; });
+    for (Accumulator& a : acc_) {
+      PairResult& r = a.result;
+      r.certified_fraction = r.checked_duration > 0 ? std::min(1.0, a.certified_time / r.checked_duration) : 1.0;
+      if (r.violated || r.undecided) r.certified_fraction = std::min(r.certified_fraction, a.certified_time / std::max(r.checked_duration, 1e-300));
+      if (!std::isfinite(r.min_distance)) r.min_distance = r.certified_lower_bound;
+      for (Violation& v : a.violations) out.violations.push_back(std::move(v));
+      out.pairs.push_back(r);
+    }
+    out.undecided = std::move(undecided_);
+    return out;
+  }
+
+ private:
+  /** Upper bound on how far any point of each link moves from its position at tm over [ta, tb]. */
+  void motionBounds(double ta, double tb, double tm, const PlanState& s) {
+    const std::size_t nj = plan_.jointNames().size();
+    excursion_.assign(model_.joints().size(), 0.0);
+    for (std::size_t i = 0; i < nj; ++i) {
+      const Extrema e = plan_.joint(i).extrema(ta, tb);
+      const double qm = s.q[static_cast<Eigen::Index>(i)];
+      excursion_[static_cast<std::size_t>(model_.jointOfQ(map_.q_of_plan_joint[i]))] =
+          std::max(std::abs(e.max - qm), std::abs(e.min - qm));
+    }
+    double base_sq = 0;
+    for (int c = 0; c < 3; ++c) {
+      const Extrema e = plan_.basePosition(c).extrema(ta, tb);
+      const double pm = s.X_WB.translation()[c];
+      base_sq += std::pow(std::max(std::abs(e.max - pm), std::abs(e.min - pm)), 2);
+    }
+    const double base_shift = std::sqrt(base_sq);
+    const double base_turn = plan_.maxBaseAngularSpeed(ta, tb) * std::max(tm - ta, tb - tm);
+    mu_.assign(cm_.links.size(), 0.0);
+    for (std::size_t b = 0; b < cm_.links.size(); ++b) {
+      const std::size_t l = static_cast<std::size_t>(cm_.links[b].link);
+      double m = base_shift + base_turn * cm_.lever_base[l];
+      for (std::size_t j = 0; j < model_.joints().size(); ++j) {
+        if (excursion_[j] == 0) continue;
+        const double lever = model_.joints()[j].type == JointType::Prismatic ? 1.0 : cm_.lever[l][j];
+        m += excursion_[j] * lever;
+      }
+      mu_[b] = m;
+    }
+  }
+
+  void record(int p, double t, double d, const BodyDistance* bd) {
+    PairResult& r = acc_[static_cast<std::size_t>(p)].result;
+    ++r.queries;
+    if (d < r.min_distance) {
+      r.min_distance = d;
+      r.t_min = t;
+    }
+    clearance_.push_back({t, d - r.margin, r.a, r.b});
+    (void)bd;
+  }
+
+  void addViolation(int p, double t, double d, const BodyDistance& bd, bool exact, const std::string& detail) {
+    Accumulator& a = acc_[static_cast<std::size_t>(p)];
+    a.result.violated = true;
+    Violation v;
+    v.kind = pairs_[static_cast<std::size_t>(p)].kind;
+    v.t = t;
+    v.a = a.result.a;
+    v.b = a.result.b;
+    v.signed_distance = d;
+    v.amount = a.result.margin - d;
+    v.p_WA = bd.p_WA;
+    v.p_WB = bd.p_WB;
+    const Eigen::Vector3d n = bd.p_WB - bd.p_WA;
+    if (n.norm() > 0) v.normal = n.normalized();
+    v.triangle_a = bd.triangle_a;
+    v.triangle_b = bd.triangle_b;
+    v.decided_exactly = exact;
+    v.detail = detail;
+    // Keep one violation per pair per contiguous stretch: merge with the last if adjacent.
+    if (!a.violations.empty() && t - a.violations.back().t <= 2 * opt_.sample_period_s + 1e-12) {
+      Violation& last = a.violations.back();
+      if (d < last.signed_distance) {
+        const double first_t = last.t;
+        last = v;
+        last.t = first_t;  // keep the first time of the stretch
+        last.detail = detail + " (worst in stretch at t = " + fmt(t) + " s)";
+      }
+      return;
+    }
+    a.violations.push_back(std::move(v));
+  }
+
+  void process(const Node& node, std::vector<Node>& stack) {
+    ++nodes_;
+    const double ta = node.ta, tb = node.tb, tm = 0.5 * (ta + tb);
+    const PlanState s = plan_.state(tm);
+    forwardKinematics(model_, s.X_WB, modelConfiguration(map_, s, model_.nq()), X_WL_);
+    motionBounds(ta, tb, tm, s);
+    std::vector<int> next;
+    for (int p : node.pending) {
+      const PairSpec& spec = pairs_[static_cast<std::size_t>(p)];
+      Accumulator& acc = acc_[static_cast<std::size_t>(p)];
+      const double span = overlap(ta, tb, spec.spans);
+      if (span <= 0) continue;  // not checked here
+      const bool active = inSpans(tm, spec.spans);
+      const BodyGeometry& A = cm_.links[static_cast<std::size_t>(spec.body_a)];
+      const Eigen::Isometry3d& X_A = X_WL_[static_cast<std::size_t>(A.link)];
+      double mu = mu_[static_cast<std::size_t>(spec.body_a)];
+      const BodyGeometry* B = nullptr;
+      Eigen::Isometry3d X_B = Eigen::Isometry3d::Identity();
+      if (spec.kind == CheckKind::SelfCollision) {
+        B = &cm_.links[static_cast<std::size_t>(spec.body_b)];
+        X_B = X_WL_[static_cast<std::size_t>(B->link)];
+        mu += mu_[static_cast<std::size_t>(spec.body_b)];
+      } else if (spec.kind == CheckKind::Obstacle) {
+        B = &cm_.obstacles[static_cast<std::size_t>(spec.body_b)];
+      }
+      const double need = spec.margin + mu;
+      auto certify = [&](double lower_bound) {
+        acc.certified_time += span;
+        acc.result.certified_lower_bound = std::min(acc.result.certified_lower_bound, lower_bound - mu);
+      };
+      BodyDistance bd;
+      double d = 0;
+      bool contained = false;
+      if (!B) {  // floor
+        int vi = -1;
+        d = floorDistance(A, X_A, &vi);
+        if (vi >= 0) {
+          bd.p_WA = X_A * A.hull_vertices[static_cast<std::size_t>(vi)];
+          bd.p_WB = Eigen::Vector3d(bd.p_WA.x(), bd.p_WA.y(), 0.0);
+        }
+        if (active) record(p, tm, d, &bd);
+        if (d - kMeshGuard > need) {
+          certify(d);
+          continue;
+        }
+      } else {
+        // Cheap lower bounds first: bounding spheres, then convex hulls.
+        const double ds = (X_A * A.sphere_center - X_B * B->sphere_center).norm() - A.sphere_radius - B->sphere_radius;
+        if (ds > need) {
+          certify(ds);
+          continue;
+        }
+        const double dh = hullDistanceLowerBound(A, X_A, *B, X_B);
+        if (dh > need) {
+          certify(dh);
+          continue;
+        }
+        bd = meshDistanceFcl(A, X_A, *B, X_B);
+        d = bd.distance;
+        if (dh == 0 && d > 0) {
+          // The hulls overlap but the surfaces do not meet: one body may be inside the other.
+          contained = exactPointInMesh(X_A * A.mesh.vertices.front(), B->mesh, X_B) ||
+                      exactPointInMesh(X_B * B->mesh.vertices.front(), A.mesh, X_A);
+          if (contained) d = 0;
+        }
+        if (active) record(p, tm, d, &bd);
+        if (!contained && d - kMeshGuard > need) {
+          certify(d);
+          continue;
+        }
+      }
+      // Not certified on this node. Decide the instant tm itself.
+      bool violated_here = false;
+      if (active) {
+        if (contained) {
+          addViolation(p, tm, 0.0, bd, true, "body contained in the other (no surface contact)");
+          violated_here = true;
+        } else if (B && (d <= spec.margin + opt_.ambiguity_band_m)) {
+          // Contacts and near-margin distances are re-decided exactly.
+          const ExactDistanceDecision ex =
+              exactDistanceBelow(A.mesh, X_A, B->mesh, X_B, spec.margin, opt_.ambiguity_band_m + 1e-6);
+          ++exact_.queries;
+          const bool fcl_below = d < spec.margin;
+          if (ex.below_margin == fcl_below) {
+            ++exact_.confirmed;
+          } else {
+            ++exact_.disagreements;
+            if (exact_.disagreement_list.size() < 100)
+              exact_.disagreement_list.push_back("t=" + fmt(tm) + " " + acc.result.a + "/" + acc.result.b +
+                                                 ": FCL " + fmt(d, 9) + " m, CGAL " + (ex.intersecting ? "intersecting" : fmt(ex.distance, 9) + " m"));
+          }
+          if (ex.below_margin) {
+            addViolation(p, tm, ex.intersecting ? 0.0 : ex.distance, bd, true,
+                         ex.intersecting ? "surfaces intersect (exact)" : "closer than the margin (exact)");
+            violated_here = true;
+          }
+        } else if (d < spec.margin) {  // floor below its (negative) margin: exact by construction
+          addViolation(p, tm, d, bd, false, B ? "closer than the margin" : "below the floor beyond its tolerance");
+          violated_here = true;
+        }
+      }
+      const double width = tb - ta;
+      if (violated_here && width <= opt_.sample_period_s) continue;  // located to the sample period
+      if (node.depth >= opt_.max_bisection_depth) {
+        if (!violated_here) {
+          acc.result.undecided = true;
+          Violation u;
+          u.kind = spec.kind;
+          u.t = tm;
+          u.a = acc.result.a;
+          u.b = acc.result.b;
+          u.signed_distance = d;
+          u.p_WA = bd.p_WA;
+          u.p_WB = bd.p_WB;
+          u.detail = "bisection depth limit " + std::to_string(opt_.max_bisection_depth) +
+                     " reached on [" + fmt(ta, 9) + ", " + fmt(tb, 9) + "] s: distance " + fmt(d, 9) +
+                     " m, motion bound " + fmt(mu, 9) + " m, margin " + fmt(spec.margin) + " m";
+          if (undecided_.size() < 1000) undecided_.push_back(u);
+        }
+        continue;
+      }
+      next.push_back(p);
+    }
+    if (next.empty()) return;
+    // Depth first, earliest time first: push the right half, then the left.
+    stack.push_back({tm, tb, node.depth + 1, next});
+    stack.push_back({ta, tm, node.depth + 1, std::move(next)});
+  }
+
+  const Plan& plan_;
+  const RobotModel& model_;
+  const CollisionModel& cm_;
+  const PlanModelMap& map_;
+  const std::vector<PairSpec>& pairs_;
+  const VerifyOptions& opt_;
+  std::vector<Accumulator> acc_;
+  std::vector<Eigen::Isometry3d> X_WL_;
+  std::vector<double> excursion_, mu_;
+  std::vector<ClearanceSample> clearance_;
+  std::vector<Violation> undecided_;
+  ExactCheckStats exact_;
+  std::size_t nodes_ = 0;
+};
+
+}  // namespace
+
+CertificationResult certifyCollisions(const Plan& plan, const RobotModel& model,
+                                      const CollisionModel& cm, const PlanModelMap& map,
+                                      const std::vector<PairSpec>& pairs,
+                                      const VerifyOptions& options) {
+  Certifier c(plan, model, cm, map, pairs, options);
+  return c.run();
+}
+
+}  // namespace clearstep::detail

@@ -1,0 +1,153 @@
+#include "collision_model.h"
+
+extern "C" {
+#include <libqhull_r/qhull_ra.h>
+}
+
+#include <cstdio>
+#include <stdexcept>
+
+namespace clearstep::detail {
+
+TriangleMesh convexHull(const std::vector<Eigen::Vector3d>& points) {
+  TriangleMesh hull;
+  if (points.size() < 4) return hull;
+  std::vector<coordT> coords;
+  coords.reserve(points.size() * 3);
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& p : points) {
+    coords.insert(coords.end(), {p.x(), p.y(), p.z()});
+    centroid += p;
+  }
+  centroid /= static_cast<double>(points.size());
+  qhT qh_qh;
+  qhT* qh = &qh_qh;
+  QHULL_LIB_CHECK
+  qh_zero(qh, nullptr);
+  char flags[] = "qhull Qt";
+  std::FILE* devnull = std::fopen("/dev/null", "w");
+  const int rc = qh_new_qhull(qh, 3, static_cast<int>(points.size()), coords.data(), False, flags,
+                              nullptr, devnull);
+  if (rc == 0) {
+    std::vector<int> new_index(points.size(), -1);
+    facetT* facet;
+    FORALLfacets {
+      std::array<int, 3> tri{};
+      int k = 0;
+      vertexT *vertex, **vertexp;
+      FOREACHvertex_(facet->vertices) {
+        if (k < 3) {
+          const int id = qh_pointid(qh, vertex->point);
+          int& ni = new_index[static_cast<std::size_t>(id)];
+          if (ni < 0) {
+            ni = static_cast<int>(hull.vertices.size());
+            hull.vertices.push_back(points[static_cast<std::size_t>(id)]);
+          }
+          tri[static_cast<std::size_t>(k)] = ni;
+        }
+        ++k;
+      }
+      if (k != 3) continue;
+      const Eigen::Vector3d &a = hull.vertices[static_cast<std::size_t>(tri[0])],
+                            &b = hull.vertices[static_cast<std::size_t>(tri[1])],
+                            &c = hull.vertices[static_cast<std::size_t>(tri[2])];
+      if ((b - a).cross(c - a).dot(a - centroid) < 0) std::swap(tri[1], tri[2]);
+      hull.triangles.push_back(tri);
+    }
+  }
+  qh_freeqhull(qh, !qh_ALL);
+  int curlong = 0, totlong = 0;
+  qh_memfreeshort(qh, &curlong, &totlong);
+  if (devnull) std::fclose(devnull);
+  if (rc != 0) return {};
+  return hull;
+}
+
+namespace {
+
+std::shared_ptr<BvhModel> makeBvh(const TriangleMesh& mesh) {
+  auto bvh = std::make_shared<BvhModel>();
+  std::vector<fcl::Vector3d> v(mesh.vertices.begin(), mesh.vertices.end());
+  std::vector<fcl::Triangle> t;
+  t.reserve(mesh.triangles.size());
+  for (const auto& tri : mesh.triangles)
+    t.emplace_back(static_cast<std::size_t>(tri[0]), static_cast<std::size_t>(tri[1]),
+                   static_cast<std::size_t>(tri[2]));
+  bvh->beginModel(static_cast<int>(t.size()), static_cast<int>(v.size()));
+  bvh->addSubModel(v, t);
+  bvh->endModel();
+  return bvh;
+}
+
+BodyGeometry makeBody(std::string name, int link, TriangleMesh mesh) {
+  BodyGeometry b;
+  b.name = std::move(name);
+  b.link = link;
+  b.mesh = std::move(mesh);
+  b.bvh = makeBvh(b.mesh);
+  const TriangleMesh hull = convexHull(b.mesh.vertices);
+  if (!hull.triangles.empty()) {
+    b.hull_vertices = hull.vertices;
+    auto verts = std::make_shared<std::vector<fcl::Vector3d>>(hull.vertices.begin(), hull.vertices.end());
+    auto faces = std::make_shared<std::vector<int>>();
+    for (const auto& tri : hull.triangles) faces->insert(faces->end(), {3, tri[0], tri[1], tri[2]});
+    b.hull = std::make_shared<fcl::Convexd>(verts, static_cast<int>(hull.triangles.size()), faces);
+  } else {
+    b.hull_vertices = b.mesh.vertices;
+  }
+  const Eigen::AlignedBox3d box = boundingBox(b.mesh);
+  b.sphere_center = box.center();
+  for (const Eigen::Vector3d& p : b.mesh.vertices) {
+    b.sphere_radius = std::max(b.sphere_radius, (p - b.sphere_center).norm());
+    b.radius = std::max(b.radius, p.norm());
+  }
+  return b;
+}
+
+}  // namespace
+
+CollisionModel buildCollisionModel(const RobotModel& model, const Scene& scene) {
+  CollisionModel cm;
+  const std::size_t n_links = model.links().size();
+  cm.body_of_link.assign(n_links, -1);
+  for (std::size_t l = 0; l < n_links; ++l) {
+    const Link& link = model.links()[l];
+    if (link.collision.empty()) continue;
+    TriangleMesh mesh;
+    for (const LinkGeometry& g : link.collision) append(mesh, transformed(*g.mesh, g.X_LG));
+    cm.body_of_link[l] = static_cast<int>(cm.links.size());
+    cm.links.push_back(makeBody(link.name, static_cast<int>(l), std::move(mesh)));
+  }
+  if (cm.links.empty())
+    throw std::invalid_argument("buildCollisionModel(): model '" + model.name() +
+                                "' has no collision geometry");
+  for (const SceneBox& box : scene.obstacles) {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.translation() = box.p_WC;
+    cm.obstacles.push_back(makeBody(box.name, -1, transformed(makeBox(box.size), X)));
+  }
+  // Lever arms: the distance from joint j's frame origin to link l's frame origin is at most the
+  // sum of the joint offsets after j on the path (plus prismatic travel); add the link radius.
+  const std::size_t n_joints = model.joints().size();
+  cm.lever.assign(n_links, std::vector<double>(n_joints, 0.0));
+  cm.lever_base.assign(n_links, 0.0);
+  for (std::size_t l = 0; l < n_links; ++l) {
+    const int body = cm.body_of_link[l];
+    const double r = body >= 0 ? cm.links[static_cast<std::size_t>(body)].radius : 0.0;
+    double chain = 0;  // offsets from the current joint's frame to link l's frame
+    for (int li = static_cast<int>(l); li >= 0;) {
+      const int ji = model.links()[static_cast<std::size_t>(li)].parent_joint;
+      if (ji < 0) break;
+      const Joint& j = model.joints()[static_cast<std::size_t>(ji)];
+      cm.lever[l][static_cast<std::size_t>(ji)] = chain + r;
+      chain += j.X_PJ.translation().norm();
+      if (j.type == JointType::Prismatic)
+        chain += std::max(std::abs(j.limits.lower), std::abs(j.limits.upper));
+      li = j.parent_link;
+    }
+    cm.lever_base[l] = chain + r;
+  }
+  return cm;
+}
+
+}  // namespace clearstep::detail

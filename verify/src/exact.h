@@ -1,0 +1,32 @@
+#pragma once
+// Private to clearstep::verify: exact (CGAL) re-decision of near-contact and contact cases on
+// posed triangles. CGAL types stay in exact.cpp.
+#include <clearstep/geometry/mesh.h>
+
+#include <Eigen/Geometry>
+
+namespace clearstep::detail {
+
+/** Exact answer to "is the distance between posed meshes A and B below `margin`?". Candidate
+ *  triangle pairs are those whose double-precision distance is within `margin + filter` (the
+ *  double distance is exact up to rounding far below `filter`); each candidate's squared
+ *  distance is computed exactly (CGAL Epeck) on the posed double coordinates and compared with
+ *  margin² exactly. */
+struct ExactDistanceDecision {
+  bool below_margin = false;  ///< some candidate pair is closer than margin (exactly)
+  bool intersecting = false;  ///< some candidate pair intersects (exactly)
+  double distance = 0;        ///< the smallest candidate distance (rounded to double), m
+  int triangle_a = -1, triangle_b = -1;
+  std::size_t candidates = 0;
+};
+
+ExactDistanceDecision exactDistanceBelow(const TriangleMesh& a, const Eigen::Isometry3d& X_WA,
+                                         const TriangleMesh& b, const Eigen::Isometry3d& X_WB,
+                                         double margin, double filter);
+
+/** Exact point-in-closed-mesh test (ray parity with exact predicates; rays that graze an edge or
+ *  vertex are re-cast in another direction). Points on the surface count as inside. */
+bool exactPointInMesh(const Eigen::Vector3d& p_W, const TriangleMesh& mesh,
+                      const Eigen::Isometry3d& X_WM);
+
+}  // namespace clearstep::detail

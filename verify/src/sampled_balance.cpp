@@ -1,0 +1,270 @@
+// Balance at the samples: CoM ground projection and multibody ZMP against the support polygon.
+#include "sampled_checks.h"
+
+#include <clearstep/geometry/kinematics.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace clearstep::detail {
+
+namespace {
+
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(10);
+  s << v;
+  return s.str();
+}
+
+double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
+
+double segmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
+                       const Eigen::Vector2d& b) {
+  const Eigen::Vector2d e = b - a;
+  const double len2 = e.squaredNorm();
+  const double u = len2 > 0 ? std::clamp((p - a).dot(e) / len2, 0.0, 1.0) : 0.0;
+  return (p - (a + u * e)).norm();
+}
+
+/** Link poses at t and angular velocities in W (from the plan's base and joint velocities,
+ *  accumulated down the tree: ω_C = ω_P + R_WC a_J q̇ for revolute and continuous joints). */
+void posesAndSpins(const Plan& plan, const RobotModel& model, const PlanModelMap& map, double t,
+                   std::vector<Eigen::Isometry3d>& X_WL, std::vector<Eigen::Vector3d>& w_WL) {
+  const PlanState s = plan.state(t);
+  const Eigen::VectorXd q = modelConfiguration(map, s, model.nq());
+  const Eigen::VectorXd qdot = modelVelocity(map, s, model.nq());
+  forwardKinematics(model, s.X_WB, q, X_WL);
+  w_WL.assign(model.links().size(), Eigen::Vector3d::Zero());
+  w_WL[static_cast<std::size_t>(model.rootLink())] = s.w_WB;
+  for (const Joint& j : model.joints()) {
+    const std::size_t c = static_cast<std::size_t>(j.child_link);
+    w_WL[c] = w_WL[static_cast<std::size_t>(j.parent_link)];
+    if (j.type == JointType::Revolute || j.type == JointType::Continuous)
+      w_WL[c] += X_WL[c].linear() * j.axis_J * qdot[j.q_index];
+  }
+}
+
+/** Each link's angular momentum about its own CoM, in W: R I R^T ω, kg m^2/s. */
+std::vector<Eigen::Vector3d> angularMomenta(const RobotModel& model,
+                                            const std::vector<Eigen::Isometry3d>& X_WL,
+                                            const std::vector<Eigen::Vector3d>& w_WL) {
+  std::vector<Eigen::Vector3d> L(model.links().size());
+  for (std::size_t l = 0; l < L.size(); ++l) {
+    const Eigen::Matrix3d& R = X_WL[l].linear();
+    L[l] = R * (model.links()[l].inertial.I_Cm_L * (R.transpose() * w_WL[l]));
+  }
+  return L;
+}
+
+std::vector<Eigen::Vector3d> linkComs(const RobotModel& model,
+                                      const std::vector<Eigen::Isometry3d>& X_WL) {
+  std::vector<Eigen::Vector3d> p(model.links().size());
+  for (std::size_t l = 0; l < p.size(); ++l) p[l] = X_WL[l] * model.links()[l].inertial.p_LCm;
+  return p;
+}
+
+BalanceState balanceImpl(const Plan& plan, const RobotModel& model, const PlanModelMap& map,
+                         double t, double h, std::vector<Eigen::Isometry3d>& X_WL) {
+  if (!std::isfinite(h) || !(h > 0))
+    throw std::invalid_argument("balanceAt(): difference step h = " + num(h) +
+                                " s must be finite and > 0");
+  if (!std::isfinite(t)) throw std::invalid_argument("balanceAt(): t is not finite");
+  const double t0 = plan.startTime(), t1 = plan.endTime();
+  h = std::min(h, 0.5 * (t1 - t0));
+  const double tc = std::clamp(t, t0 + h, t1 - h);  // stencil centre, inside the plan
+
+  std::vector<Eigen::Isometry3d> X_m, X_c, X_p;
+  std::vector<Eigen::Vector3d> w_m, w_c, w_p;
+  posesAndSpins(plan, model, map, t, X_WL, w_c);
+  posesAndSpins(plan, model, map, tc - h, X_m, w_m);
+  posesAndSpins(plan, model, map, tc + h, X_p, w_p);
+  if (tc == t) {
+    X_c = X_WL;
+  } else {
+    posesAndSpins(plan, model, map, tc, X_c, w_c);
+  }
+  const std::vector<Eigen::Vector3d> p_t = linkComs(model, X_WL), p_m = linkComs(model, X_m),
+                                     p_c = linkComs(model, X_c), p_p = linkComs(model, X_p);
+  const std::vector<Eigen::Vector3d> L_m = angularMomenta(model, X_m, w_m),
+                                     L_p = angularMomenta(model, X_p, w_p);
+
+  // Multibody ZMP (Kajita, Hirukawa, Harada, Yokoi, "Introduction to Humanoid Robotics",
+  // Springer 2014, ch. 3, the ZMP of a multibody system; also Vukobratović and Borovac 2004):
+  //   p_x = (Σ m_i (z̈_i + g) x_i − Σ m_i z_i ẍ_i − Σ L̇_iy) / Σ m_i (z̈_i + g)
+  //   p_y = (Σ m_i (z̈_i + g) y_i − Σ m_i z_i ÿ_i + Σ L̇_ix) / Σ m_i (z̈_i + g)
+  // with (x_i, y_i, z_i) link i's CoM in W, L_i its angular momentum about that CoM, the floor
+  // at z = 0. Derivation: the ground reaction acting at p has no horizontal moment about p, so
+  // Σ (r_i − p) × m_i (a_i − g_W) + Σ L̇_i has zero x and y components, g_W = (0, 0, −g).
+  BalanceState b;
+  double sx = 0, sy = 0, mass = 0;
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();
+  for (std::size_t l = 0; l < model.links().size(); ++l) {
+    const double m = model.links()[l].inertial.mass;
+    const Eigen::Vector3d a = (p_p[l] - 2.0 * p_c[l] + p_m[l]) / (h * h);
+    const Eigen::Vector3d dL = (L_p[l] - L_m[l]) / (2.0 * h);
+    const Eigen::Vector3d& r = p_t[l];
+    const double fz = m * (a.z() + kGravity);
+    b.vertical_force += fz;
+    sx += fz * r.x() - m * r.z() * a.x() - dL.y();
+    sy += fz * r.y() - m * r.z() * a.y() + dL.x();
+    mass += m;
+    com += m * r;
+  }
+  if (!(mass > 0))
+    throw std::invalid_argument("balanceAt(): model '" + model.name() + "' has zero total mass");
+  b.p_WCm = com / mass;
+  if (b.vertical_force > 0) {
+    b.zmp_xy = Eigen::Vector2d(sx, sy) / b.vertical_force;
+  } else {
+    b.zmp_xy.setConstant(std::numeric_limits<double>::quiet_NaN());
+  }
+  return b;
+}
+
+void appendBalanceViolations(const std::vector<BalanceSample>& samples,
+                             const std::vector<Support>& support, bool zmp, double required,
+                             VerificationReport& report) {
+  std::vector<double> t(samples.size()), excess(samples.size());
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    t[i] = samples[i].t;
+    excess[i] = required - (zmp ? samples[i].zmp_margin : samples[i].com_margin);
+  }
+  const std::string what = zmp ? "ZMP" : "CoM";
+  for (const Stretch& s : violatingStretches(t, excess)) {
+    const BalanceSample& w = samples[s.worst];
+    const Eigen::Vector2d p = zmp ? w.zmp_xy : w.com_xy;
+    const double margin = zmp ? w.zmp_margin : w.com_margin;
+    Violation v;
+    v.kind = CheckKind::Balance;
+    v.t = w.t;
+    v.a = what;
+    v.b = "support polygon";
+    v.amount = excess[s.worst];
+    v.p_WA = Eigen::Vector3d(p.x(), p.y(), 0.0);
+    v.detail = (zmp ? std::string("ZMP (") : std::string("CoM ground projection (")) +
+               num(p.x()) + ", " + num(p.y()) + ") m at t = " + num(w.t) + " s has margin " +
+               num(margin) + " m in the " + toString(support[s.worst]) +
+               " support polygon (required " + num(required) + " m); from t = " +
+               num(samples[s.first].t) + " to " + num(samples[s.last].t) + " s";
+    report.violations.push_back(std::move(v));
+  }
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector2d> soleCorners(const RobotModel& model, const RobotProfile& profile,
+                                         const std::vector<Eigen::Isometry3d>& X_WL,
+                                         Support support) {
+  std::vector<Eigen::Vector2d> out;
+  auto add = [&](const LegProfile& leg) {
+    const Eigen::Isometry3d X_WS =
+        X_WL.at(static_cast<std::size_t>(model.linkIndex(leg.foot_link))) * leg.X_FS;
+    const double w = 0.5 * profile.sole_width;
+    for (const Eigen::Vector3d& c :
+         {Eigen::Vector3d(profile.toe_length, w, 0), Eigen::Vector3d(profile.toe_length, -w, 0),
+          Eigen::Vector3d(-profile.heel_length, -w, 0),
+          Eigen::Vector3d(-profile.heel_length, w, 0)}) {
+      const Eigen::Vector3d p = X_WS * c;
+      out.emplace_back(p.x(), p.y());
+    }
+  };
+  if (support != Support::Left) add(profile.right_leg);
+  if (support != Support::Right) add(profile.left_leg);
+  return out;
+}
+
+std::vector<Eigen::Vector2d> convexHull2d(std::vector<Eigen::Vector2d> points) {
+  std::sort(points.begin(), points.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  points.erase(std::unique(points.begin(), points.end()), points.end());
+  if (points.size() < 3) return points;
+  std::vector<Eigen::Vector2d> hull(2 * points.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {  // lower chain
+    while (k >= 2 && cross2(hull[k - 1] - hull[k - 2], points[i] - hull[k - 2]) <= 0) --k;
+    hull[k++] = points[i];
+  }
+  for (std::size_t i = points.size() - 1, lower = k + 1; i-- > 0;) {  // upper chain
+    while (k >= lower && cross2(hull[k - 1] - hull[k - 2], points[i] - hull[k - 2]) <= 0) --k;
+    hull[k++] = points[i];
+  }
+  hull.resize(k - 1);  // the last point repeats the first
+  return hull;
+}
+
+double polygonMargin(const Eigen::Vector2d& p, const std::vector<Eigen::Vector2d>& polygon) {
+  const std::size_t n = polygon.size();
+  if (n == 0) throw std::invalid_argument("polygonMargin(): the polygon has 0 vertices");
+  if (n == 1) return -(p - polygon[0]).norm();
+  if (n == 2) return -segmentDistance(p, polygon[0], polygon[1]);
+  bool inside = true;
+  double line = std::numeric_limits<double>::infinity();
+  double outside = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d& a = polygon[i];
+    const Eigen::Vector2d& b = polygon[(i + 1) % n];
+    const double d = cross2(b - a, p - a) / (b - a).norm();  // > 0: left of a->b (inside)
+    if (d < 0) inside = false;
+    line = std::min(line, d);
+    outside = std::min(outside, segmentDistance(p, a, b));
+  }
+  return inside ? line : -outside;
+}
+
+BalanceState balanceAt(const Plan& plan, const RobotModel& model, const PlanModelMap& map,
+                       double t, double h) {
+  std::vector<Eigen::Isometry3d> X_WL;
+  return balanceImpl(plan, model, map, t, h, X_WL);
+}
+
+void checkBalance(const Plan& plan, const RobotModel& model, const RobotProfile& profile,
+                  const PlanModelMap& map, const VerifyOptions& options,
+                  VerificationReport& report) {
+  const std::vector<double> samples = sampleTimes(plan, options.sample_period_s);
+  const double h = std::min(1e-3, options.sample_period_s);
+  report.samples = samples.size();
+  std::vector<BalanceSample> out;
+  std::vector<Support> support;
+  out.reserve(samples.size());
+  support.reserve(samples.size());
+  std::vector<Eigen::Isometry3d> X_WL;
+  for (double t : samples) {
+    const BalanceState b = balanceImpl(plan, model, map, t, h, X_WL);
+    const Support sup = plan.support()[plan.supportIndexAt(t)].support;
+    const std::vector<Eigen::Vector2d> hull = convexHull2d(soleCorners(model, profile, X_WL, sup));
+    BalanceSample s;
+    s.t = t;
+    s.com_xy = b.p_WCm.head<2>();
+    s.zmp_xy = b.zmp_xy;
+    s.com_margin = polygonMargin(s.com_xy, hull);
+    s.zmp_margin = b.vertical_force > 0 ? polygonMargin(s.zmp_xy, hull)
+                                        : -std::numeric_limits<double>::infinity();
+    out.push_back(s);
+    support.push_back(sup);
+  }
+  double min_com = std::numeric_limits<double>::infinity(), min_zmp = min_com;
+  for (const BalanceSample& s : out) {
+    min_com = std::min(min_com, s.com_margin);
+    min_zmp = std::min(min_zmp, s.zmp_margin);
+  }
+  report.min_com_margin = min_com;
+  report.min_zmp_margin = min_zmp;
+  appendBalanceViolations(out, support, false, options.balance_margin_m, report);
+  if (options.check_zmp) appendBalanceViolations(out, support, true, options.balance_margin_m, report);
+  report.balance.insert(report.balance.end(), out.begin(), out.end());
+  report.sampled.push_back(
+      "balance: CoM ground projection" +
+      std::string(options.check_zmp ? " and multibody ZMP" : " (ZMP computed, not checked)") +
+      " at " + std::to_string(samples.size()) +
+      " samples inside the support polygon with margin " + num(options.balance_margin_m) +
+      " m (accelerations by central differences of FK, h = " + num(h) + " s)");
+}
+
+}  // namespace clearstep::detail

@@ -1,0 +1,116 @@
+// Joint position and velocity limits at the samples and at the exact extrema of the plan's
+// piecewise polynomials (cubic positions, quadratic velocities).
+#include "sampled_checks.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <utility>
+
+namespace clearstep::detail {
+
+namespace {
+
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(10);
+  s << v;
+  return s.str();
+}
+
+/** A time and the function's value there. */
+struct Candidate {
+  double t = 0;
+  double value = 0;
+};
+
+/** Values of f at the samples, at every knot and at every critical point of every piece (the
+ *  real roots of the piece's derivative), sorted by time. `extrema` counts the knots and
+ *  critical points added. */
+std::vector<Candidate> candidates(const PiecewisePolynomial& f, const std::vector<double>& samples,
+                                  std::size_t& extrema) {
+  std::vector<Candidate> out;
+  out.reserve(samples.size() + 3 * f.numPieces() + 1);
+  for (double t : samples) out.push_back({t, f.value(t)});
+  const std::vector<double>& knots = f.knots();
+  for (std::size_t k = 0; k < f.numPieces(); ++k) {
+    const Polynomial& p = f.pieces()[k];
+    const double h = knots[k + 1] - knots[k];
+    out.push_back({knots[k], p.value(0.0)});
+    out.push_back({knots[k + 1], p.value(h)});
+    extrema += 2;
+    const Polynomial dp = p.derivative(1);
+    if (dp.isZero()) continue;
+    for (double tau : dp.realRoots(0.0, h)) {
+      out.push_back({knots[k] + tau, p.value(tau)});
+      ++extrema;
+    }
+  }
+  std::stable_sort(out.begin(), out.end(),
+                   [](const Candidate& a, const Candidate& b) { return a.t < b.t; });
+  return out;
+}
+
+/** Appends one violation per stretch of candidates whose excess is > kLimitSlack. */
+void appendStretches(const std::vector<Candidate>& c, const std::vector<double>& excess,
+                     CheckKind kind, const std::string& joint, const std::string& unit,
+                     const std::string& limit_text, VerificationReport& report) {
+  std::vector<double> t(c.size()), slack_excess(c.size());
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    t[i] = c[i].t;
+    slack_excess[i] = excess[i] - kLimitSlack;
+  }
+  for (const Stretch& s : violatingStretches(t, slack_excess)) {
+    Violation v;
+    v.kind = kind;
+    v.t = c[s.worst].t;
+    v.a = joint;
+    v.amount = excess[s.worst];
+    v.detail = joint + (kind == CheckKind::JointVelocity ? " velocity " : " = ") +
+               num(c[s.worst].value) + " " + unit + " at t = " + num(v.t) + " s is " +
+               num(v.amount) + " " + unit + " beyond " + limit_text +
+               "; violating from t = " + num(c[s.first].t) + " to " + num(c[s.last].t) + " s";
+    report.violations.push_back(std::move(v));
+  }
+}
+
+}  // namespace
+
+void checkJointLimits(const Plan& plan, const RobotModel& model, const PlanModelMap& map,
+                      const VerifyOptions& options, VerificationReport& report) {
+  const std::vector<double> samples = sampleTimes(plan, options.sample_period_s);
+  report.samples = samples.size();
+  std::size_t position_joints = 0, velocity_joints = 0, position_extrema = 0, velocity_extrema = 0;
+  for (std::size_t i = 0; i < map.q_of_plan_joint.size(); ++i) {
+    const Joint& joint =
+        model.joints()[static_cast<std::size_t>(model.jointOfQ(map.q_of_plan_joint[i]))];
+    const JointLimits& lim = joint.limits;
+    const bool prismatic = joint.type == JointType::Prismatic;
+    if (lim.has_position_limits) {
+      ++position_joints;
+      const std::vector<Candidate> c = candidates(plan.joint(i), samples, position_extrema);
+      std::vector<double> excess(c.size());
+      for (std::size_t k = 0; k < c.size(); ++k)
+        excess[k] = std::max(c[k].value - lim.upper, lim.lower - c[k].value);
+      appendStretches(c, excess, CheckKind::JointPosition, joint.name, prismatic ? "m" : "rad",
+                      "the limits [" + num(lim.lower) + ", " + num(lim.upper) + "]", report);
+    }
+    if (lim.velocity > 0) {
+      ++velocity_joints;
+      const std::vector<Candidate> c =
+          candidates(plan.joint(i).derivative(1), samples, velocity_extrema);
+      std::vector<double> excess(c.size());
+      for (std::size_t k = 0; k < c.size(); ++k) excess[k] = std::abs(c[k].value) - lim.velocity;
+      appendStretches(c, excess, CheckKind::JointVelocity, joint.name, prismatic ? "m/s" : "rad/s",
+                      "the velocity limit " + num(lim.velocity), report);
+    }
+  }
+  report.sampled.push_back(
+      "joint limits: position of " + std::to_string(position_joints) + " joints and velocity of " +
+      std::to_string(velocity_joints) + " joints (those with a velocity limit) at " +
+      std::to_string(samples.size()) + " samples and at the knots and exact extrema of their "
+      "polynomial pieces (" + std::to_string(position_extrema) + " position, " +
+      std::to_string(velocity_extrema) + " velocity candidates)");
+}
+
+}  // namespace clearstep::detail

@@ -1,0 +1,248 @@
+#include <clearstep/verify/verify.h>
+
+#include "certify.h"
+#include "collision_model.h"
+#include "sampled_checks.h"
+
+#include <clearstep/geometry/kinematics.h>
+#include <clearstep/geometry/mesh_io.h>
+
+#include <CGAL/version.h>
+#include <fcl/config.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace clearstep {
+
+const char* toString(Verdict verdict) {
+  switch (verdict) {
+    case Verdict::CertifiedSafe:
+      return "certified-safe";
+    case Verdict::Unsafe:
+      return "unsafe";
+    case Verdict::Unknown:
+      return "unknown";
+  }
+  return "unknown";
+}
+
+const char* toString(CheckKind kind) {
+  switch (kind) {
+    case CheckKind::Obstacle:
+      return "obstacle";
+    case CheckKind::SelfCollision:
+      return "self-collision";
+    case CheckKind::Floor:
+      return "floor";
+    case CheckKind::JointPosition:
+      return "joint-position";
+    case CheckKind::JointVelocity:
+      return "joint-velocity";
+    case CheckKind::Balance:
+      return "balance";
+    case CheckKind::Stance:
+      return "stance";
+    case CheckKind::Kinematics:
+      return "kinematics";
+    case CheckKind::Sagittal:
+      return "sagittal";
+  }
+  return "unknown";
+}
+
+namespace {
+
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << v;
+  return s.str();
+}
+
+void requireFiniteNonNegative(const char* name, double v) {
+  if (!std::isfinite(v) || v < 0)
+    throw std::invalid_argument(std::string("VerifyOptions::validate(): ") + name + " = " + num(v) +
+                                " must be finite and >= 0");
+}
+
+void requirePositive(const char* name, double v) {
+  if (!std::isfinite(v) || !(v > 0))
+    throw std::invalid_argument(std::string("VerifyOptions::validate(): ") + name + " = " + num(v) +
+                                " must be finite and > 0");
+}
+
+std::map<std::string, std::string> settingsOf(const VerifyOptions& o) {
+  auto b = [](bool v) { return std::string(v ? "true" : "false"); };
+  return {{"obstacle_margin_m", num(o.obstacle_margin_m)},
+          {"self_margin_m", num(o.self_margin_m)},
+          {"floor_tolerance_m", num(o.floor_tolerance_m)},
+          {"sample_period_s", num(o.sample_period_s)},
+          {"ambiguity_band_m", num(o.ambiguity_band_m)},
+          {"max_bisection_depth", std::to_string(o.max_bisection_depth)},
+          {"stance_height_tolerance_m", num(o.stance_height_tolerance_m)},
+          {"stance_tilt_tolerance_rad", num(o.stance_tilt_tolerance_rad)},
+          {"stance_slide_tolerance_m", num(o.stance_slide_tolerance_m)},
+          {"kinematic_tolerance_m", num(o.kinematic_tolerance_m)},
+          {"kinematic_tolerance_rad", num(o.kinematic_tolerance_rad)},
+          {"balance_margin_m", num(o.balance_margin_m)},
+          {"check_obstacles", b(o.check_obstacles)},
+          {"check_self", b(o.check_self)},
+          {"check_floor", b(o.check_floor)},
+          {"check_sagittal", b(o.check_sagittal)},
+          {"check_stance", b(o.check_stance)},
+          {"check_limits", b(o.check_limits)},
+          {"check_balance", b(o.check_balance)},
+          {"check_kinematics", b(o.check_kinematics)},
+          {"check_zmp", b(o.check_zmp)},
+          {"threads", std::to_string(o.threads)}};
+}
+
+}  // namespace
+
+void VerifyOptions::validate() const {
+  requireFiniteNonNegative("obstacle_margin_m", obstacle_margin_m);
+  requireFiniteNonNegative("self_margin_m", self_margin_m);
+  requireFiniteNonNegative("floor_tolerance_m", floor_tolerance_m);
+  requirePositive("sample_period_s", sample_period_s);
+  requireFiniteNonNegative("ambiguity_band_m", ambiguity_band_m);
+  requireFiniteNonNegative("stance_height_tolerance_m", stance_height_tolerance_m);
+  requireFiniteNonNegative("stance_tilt_tolerance_rad", stance_tilt_tolerance_rad);
+  requireFiniteNonNegative("stance_slide_tolerance_m", stance_slide_tolerance_m);
+  requireFiniteNonNegative("kinematic_tolerance_m", kinematic_tolerance_m);
+  requireFiniteNonNegative("kinematic_tolerance_rad", kinematic_tolerance_rad);
+  if (!std::isfinite(balance_margin_m))
+    throw std::invalid_argument("VerifyOptions::validate(): balance_margin_m = " +
+                                num(balance_margin_m) + " must be finite");
+  if (max_bisection_depth < 1 || max_bisection_depth > 60)
+    throw std::invalid_argument("VerifyOptions::validate(): max_bisection_depth = " +
+                                std::to_string(max_bisection_depth) + " must be in [1, 60]");
+  if (threads < 1 || threads > 256)
+    throw std::invalid_argument("VerifyOptions::validate(): threads = " + std::to_string(threads) +
+                                " must be in [1, 256]");
+  if (floor_tolerance_m > 0.05)
+    throw std::invalid_argument("VerifyOptions::validate(): floor_tolerance_m = " +
+                                num(floor_tolerance_m) + " m is larger than 0.05 m: a unit mistake?");
+  if (ambiguity_band_m > std::max(obstacle_margin_m, self_margin_m) && ambiguity_band_m > 1e-3)
+    throw std::invalid_argument("VerifyOptions::validate(): ambiguity_band_m = " +
+                                num(ambiguity_band_m) + " m is larger than the margins");
+}
+
+VerificationReport verify(const Plan& plan, const RobotModel& model, const RobotProfile& profile,
+                          const Scene& scene, const VerifyOptions& options) {
+  options.validate();
+  for (const SceneBox& b : scene.obstacles)
+    if (!b.p_WC.allFinite() || !b.size.allFinite() || (b.size.array() <= 0).any())
+      throw std::invalid_argument("verify(): obstacle '" + b.name +
+                                  "' has a non-finite or non-positive size");
+  VerificationReport report;
+  report.settings = settingsOf(options);
+  report.versions = {{"clearstep", CLEARSTEP_VERSION},
+                     {"fcl", FCL_VERSION},
+                     {"cgal", CGAL_VERSION_STR},
+                     {"assimp", assimpVersion()},
+                     {"eigen", std::to_string(EIGEN_WORLD_VERSION) + "." +
+                                   std::to_string(EIGEN_MAJOR_VERSION) + "." +
+                                   std::to_string(EIGEN_MINOR_VERSION)}};
+  for (const Link& l : model.links()) {
+    std::string h;
+    for (const LinkGeometry& g : l.collision) h += (h.empty() ? "" : "+") + g.hash;
+    if (!h.empty()) report.mesh_hashes[l.name] = h;
+  }
+  report.duration = plan.endTime() - plan.startTime();
+
+  std::vector<std::string> missing;
+  const detail::PlanModelMap map = detail::mapPlanToModel(plan, model, &missing);
+  const detail::CollisionModel cm = detail::buildCollisionModel(model, scene);
+  const std::vector<detail::PairSpec> pairs = detail::collisionPairs(plan, model, profile, cm, options);
+  detail::CertificationResult cert = detail::certifyCollisions(plan, model, cm, map, pairs, options);
+  report.pairs = std::move(cert.pairs);
+  report.violations = std::move(cert.violations);
+  report.undecided = std::move(cert.undecided);
+  report.clearance = std::move(cert.clearance);
+  report.exact = std::move(cert.exact);
+  report.certified_fraction = 1.0;
+  for (const PairResult& p : report.pairs)
+    report.certified_fraction = std::min(report.certified_fraction, p.certified_fraction);
+  report.certified.push_back("collision: " + std::to_string(report.pairs.size()) +
+                             " pairs (obstacle, self, floor) in continuous time");
+
+  report.samples = detail::sampleTimes(plan, options.sample_period_s).size();
+  if (options.check_limits) {
+    detail::checkJointLimits(plan, model, map, options, report);
+    report.sampled.push_back("joint limits: at samples and at the extrema of the polynomial pieces");
+  }
+  if (options.check_balance) {
+    detail::checkBalance(plan, model, profile, map, options, report);
+    report.sampled.push_back("balance (CoM, ZMP): at samples");
+  }
+  if (options.check_stance) {
+    detail::checkStance(plan, model, profile, map, options, report);
+    report.sampled.push_back("stance contact: at samples");
+  }
+  if (options.check_kinematics && !plan.targets.empty()) {
+    detail::checkKinematics(plan, model, map, options, report);
+    report.sampled.push_back("kinematic consistency: at the planned frames' times");
+  }
+  if (options.check_sagittal && !scene.obstacles.empty()) {
+    const detail::ObstacleProximity proximity = [&](double t, int link) {
+      const int body = cm.body_of_link.at(static_cast<std::size_t>(link));
+      if (body < 0) return false;
+      const PlanState s = plan.state(t);
+      const auto X = forwardKinematics(model, s.X_WB, detail::modelConfiguration(map, s, model.nq()));
+      const detail::BodyGeometry& A = cm.links[static_cast<std::size_t>(body)];
+      for (const detail::BodyGeometry& O : cm.obstacles)
+        if (detail::meshDistanceFcl(A, X[static_cast<std::size_t>(link)], O, Eigen::Isometry3d::Identity())
+                .distance < options.obstacle_margin_m)
+          return true;
+      return false;
+    };
+    detail::crossValidateSagittal(plan, model, profile, scene, map, options, proximity, report);
+    report.sampled.push_back("sagittal 2D cross-validation: at samples");
+  }
+  for (const std::string& m : missing)
+    report.sampled.push_back("note: model joint '" + m + "' is not in the plan and held at 0");
+
+  // Verdict: any violation is Unsafe; otherwise anything undecided is Unknown.
+  std::vector<Violation> deciding;
+  for (const Violation& v : report.violations)
+    if (v.kind != CheckKind::Sagittal) deciding.push_back(v);
+  if (!deciding.empty()) {
+    report.verdict = Verdict::Unsafe;
+    const auto first = std::min_element(deciding.begin(), deciding.end(),
+                                        [](const Violation& a, const Violation& b) { return a.t < b.t; });
+    report.first_violation = *first;
+    // Worst: the deepest collision if any, else the largest amount.
+    const Violation* worst = nullptr;
+    for (const Violation& v : deciding) {
+      const bool collision = v.kind == CheckKind::Obstacle || v.kind == CheckKind::SelfCollision ||
+                             v.kind == CheckKind::Floor;
+      if (!worst) {
+        worst = &v;
+        continue;
+      }
+      const bool worst_collision = worst->kind == CheckKind::Obstacle ||
+                                   worst->kind == CheckKind::SelfCollision || worst->kind == CheckKind::Floor;
+      if (collision && (!worst_collision || v.amount > worst->amount)) worst = &v;
+      if (!collision && !worst_collision && v.amount > worst->amount) worst = &v;
+    }
+    report.worst_violation = *worst;
+    report.summary = std::to_string(deciding.size()) + " violation(s); first: " +
+                     toString(first->kind) + " " + first->a + (first->b.empty() ? "" : " / " + first->b) +
+                     " at t = " + num(first->t) + " s";
+  } else if (!report.undecided.empty() || report.certified_fraction < 1.0) {
+    report.verdict = Verdict::Unknown;
+    report.summary = std::to_string(report.undecided.size()) +
+                     " interval(s) could not be certified; certified fraction " +
+                     num(report.certified_fraction);
+  } else {
+    report.verdict = Verdict::CertifiedSafe;
+    report.summary = "all " + std::to_string(report.pairs.size()) +
+                     " pairs certified over the whole plan; sampled checks passed";
+  }
+  return report;
+}
+
+}  // namespace clearstep
