@@ -6,11 +6,11 @@ set_target_properties(clearstep_planner PROPERTIES EXPORT_NAME planner OUTPUT_NA
 target_include_directories(clearstep_planner PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-# nlohmann_json is found by the root CMakeLists.txt; NLopt will be found here when the
-# feasibility analysis needs it.
+# nlohmann_json is found by the root CMakeLists.txt; NLopt (the feasibility analysis) here.
+find_package(NLopt REQUIRED)
 target_link_libraries(clearstep_planner
   PUBLIC clearstep::geometry
-  PRIVATE clearstep_warnings nlohmann_json::nlohmann_json)
+  PRIVATE clearstep_warnings nlohmann_json::nlohmann_json NLopt::nlopt)
 install(TARGETS clearstep_planner EXPORT clearstepTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

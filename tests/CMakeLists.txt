@@ -29,3 +29,10 @@ clearstep_module_tests(verify clearstep::verify)
 clearstep_module_tests(reports clearstep::reports)
 
 add_subdirectory(consumer_check)
+
+# The verifier's tests also exercise its private pieces (verify/src/*.h) directly.
+if(TARGET clearstep_verify_tests)
+  find_package(fcl REQUIRED)
+  target_include_directories(clearstep_verify_tests PRIVATE ${CMAKE_SOURCE_DIR}/verify/src)
+  target_link_libraries(clearstep_verify_tests PRIVATE fcl)
+endif()

@@ -20,12 +20,22 @@
 // a planar two-link with link offset angles: the knee from the law of cosines, the ankle pitch
 // from the angle between the two sides; the hip angles from Rz(t1) Rx(t2) Ry(t3) =
 // Ra Rx(-t6) Ry(-(t4 + t5)) (Z-X-Y Euler angles, hip roll in (-90, 90) degrees).
+//
+// Branches. Knee: the flexed one, q_knee >= the value aligning thigh and shank (the zero
+// posture when the leg is straight at zero, as on HRP-2 and HRP-4C). Ankle roll: both roots are
+// solved and the one with the smaller total limit excess is returned, the hip-above-ankle one
+// on a tie; the two coincide (a singularity) when the hip lies at distance |d| from the roll
+// axis, and only near there can both respect HRP-2's limits. Revolute angles are reported in
+// (-pi, pi], or shifted by 2 pi when that brings them inside the limits.
 #include <clearstep/geometry/leg_ik.h>
+
+#include <Eigen/SVD>
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 namespace clearstep {
 namespace {
@@ -163,13 +173,13 @@ void fillErrors(const RobotModel& model, const LegChain& chain, const Eigen::Iso
 struct AnalyticLeg {
   bool ok = false;
   std::string reason;
-  double s[6] = {1, 1, 1, 1, 1, 1};  ///< axis signs: a_i = s_i e_i
-  Eigen::Vector3d H = Eigen::Vector3d::Zero();  ///< hip centre at zero posture, B, m
-  Eigen::Vector3d u = Eigen::Vector3d::Zero();  ///< K - H, B, m
-  Eigen::Vector3d v = Eigen::Vector3d::Zero();  ///< A - K, B, m
-  Eigen::Vector3d c_F = Eigen::Vector3d::Zero();  ///< foot origin from A, in F, m
+  double s[6] = {1, 1, 1, 1, 1, 1};                     ///< axis signs: a_i = s_i e_i
+  Eigen::Vector3d H = Eigen::Vector3d::Zero();          ///< hip centre at zero posture, B, m
+  Eigen::Vector3d u = Eigen::Vector3d::Zero();          ///< K - H, B, m
+  Eigen::Vector3d v = Eigen::Vector3d::Zero();          ///< A - K, B, m
+  Eigen::Vector3d c_F = Eigen::Vector3d::Zero();        ///< foot origin from A, in F, m
   Eigen::Matrix3d R_BF0 = Eigen::Matrix3d::Identity();  ///< foot orientation at zero posture
-  double d = 0;  ///< lateral offset u_y + v_y, m
+  double d = 0;                                         ///< lateral offset u_y + v_y, m
 };
 
 AnalyticLeg analyzeLeg(const RobotModel& model, int base, int foot) {
@@ -205,8 +215,10 @@ AnalyticLeg analyzeLeg(const RobotModel& model, int base, int foot) {
     const Eigen::Vector3d& a = axes[static_cast<std::size_t>(i)];
     if (a.cross(e).norm() > kStructureTol) {
       g.reason = std::string(roles[i]) + " joint '" + jointAt(model, moving[i]).name +
-                 "' has axis " + fmt(a) + " in the base frame at zero posture; the closed form "
-                 "needs it along " + dir_names[dirs[i]];
+                 "' has axis " + fmt(a) +
+                 " in the base frame at zero posture; the closed form "
+                 "needs it along " +
+                 dir_names[dirs[i]];
       return g;
     }
     g.s[i] = a.dot(e) > 0 ? 1.0 : -1.0;
@@ -214,8 +226,8 @@ AnalyticLeg analyzeLeg(const RobotModel& model, int base, int foot) {
   const Eigen::Vector3d &o1 = points[0], &o2 = points[1], &o3 = points[2], &o4 = points[3],
                         &o5 = points[4], &o6 = points[5];
   // Lines: yaw (o1x, o1y, *), roll (*, o2y, o2z), pitch (o3x, *, o3z).
-  const double hip_gap = std::max({std::abs(o1.x() - o3.x()), std::abs(o1.y() - o2.y()),
-                                   std::abs(o2.z() - o3.z())});
+  const double hip_gap =
+      std::max({std::abs(o1.x() - o3.x()), std::abs(o1.y() - o2.y()), std::abs(o2.z() - o3.z())});
   if (hip_gap > kStructureTol) {
     g.reason = "the hip axes do not meet at one point: yaw axis through " + fmt(o1) +
                ", roll through " + fmt(o2) + ", pitch through " + fmt(o3) + " (gap " +
@@ -235,8 +247,8 @@ AnalyticLeg analyzeLeg(const RobotModel& model, int base, int foot) {
   g.d = g.u.y() + g.v.y();
   const double thigh = std::hypot(g.u.x(), g.u.z()), shank = std::hypot(g.v.x(), g.v.z());
   if (thigh < 1e-6 || shank < 1e-6) {
-    g.reason = "degenerate sagittal two-link: thigh " + fmt(thigh) + " m, shank " + fmt(shank) +
-               " m";
+    g.reason =
+        "degenerate sagittal two-link: thigh " + fmt(thigh) + " m, shank " + fmt(shank) + " m";
     return g;
   }
   g.R_BF0 = X.linear();
@@ -251,9 +263,7 @@ double wrapAngle(double a) { return std::remainder(a, 2 * kPi); }
 double bestRepresentative(const Joint& j, double q) {
   q = wrapAngle(q);
   if (!j.limits.has_position_limits) return q;
-  auto excess = [&](double x) {
-    return std::max({0.0, j.limits.lower - x, x - j.limits.upper});
-  };
+  auto excess = [&](double x) { return std::max({0.0, j.limits.lower - x, x - j.limits.upper}); };
   double best = q;
   for (double c : {q - 2 * kPi, q + 2 * kPi}) {
     if (excess(c) < excess(best)) best = c;
@@ -336,10 +346,9 @@ LegChain makeLegChain(const RobotModel& model, const RobotProfile& profile, cons
     std::string listed, actual;
     for (const auto& n : leg.joints) listed += (listed.empty() ? "" : ", ") + n;
     for (const auto& n : moving_names) actual += (actual.empty() ? "" : ", ") + n;
-    throw std::invalid_argument(where + "joints [" + listed +
-                                "] are not the serial chain of moving joints from '" +
-                                profile.waist_link + "' to '" + leg.foot_link + "', which is [" +
-                                actual + "]");
+    throw std::invalid_argument(
+        where + "joints [" + listed + "] are not the serial chain of moving joints from '" +
+        profile.waist_link + "' to '" + leg.foot_link + "', which is [" + actual + "]");
   }
   const AnalyticLeg g = analyzeLeg(model, *base, *foot);
   chain.analytic = g.ok;
@@ -458,8 +467,8 @@ LegIkResult solveLegNumeric(const RobotModel& model, const LegChain& chain,
   }
   for (std::size_t k = 0; k < q0.size(); ++k) {
     if (!std::isfinite(q0[k])) {
-      throw std::invalid_argument("solveLegNumeric(): q0[" + std::to_string(k) + "] = " +
-                                  fmt(q0[k]) + " is not finite");
+      throw std::invalid_argument("solveLegNumeric(): q0[" + std::to_string(k) +
+                                  "] = " + fmt(q0[k]) + " is not finite");
     }
   }
   if (!(options.max_iterations >= 0) || !(options.damping >= 0) ||
@@ -525,21 +534,40 @@ LegIkResult solveLegNumeric(const RobotModel& model, const LegChain& chain,
     ++iterations;
     // Damped least squares with Levenberg-Marquardt adaptation: lambda starts at
     // options.damping, shrinks tenfold after a step that reduces the error and grows tenfold
-    // when a step does not (that step is rejected; each try counts as an iteration).
+    // when none does (the step is then rejected; each try counts as an iteration). The
+    // undamped Gauss-Newton step (SVD pseudo-inverse, with backtracking) is tried too and the
+    // candidate that reduces the error most is taken: near a singular solution (the ankle-roll
+    // branches merging) the damped step crawls while Gauss-Newton still converges linearly.
     const Eigen::Matrix<double, 6, 6> A =
         J * J.transpose() + lambda * lambda * Eigen::Matrix<double, 6, 6>::Identity();
-    const Eigen::VectorXd dq = J.transpose() * A.ldlt().solve(e);
-    std::vector<double> q_new = q;
-    for (std::size_t k = 0; k < n; ++k) q_new[k] += dq[static_cast<Eigen::Index>(k)];
-    Eigen::Matrix<double, 6, 1> e_new;
-    evaluate(q_new, e_new, nullptr);
-    const double cost_new = e_new.squaredNorm();
-    if (cost_new < cost || !dq.allFinite()) {
-      if (!dq.allFinite()) break;
-      q = std::move(q_new);
+    const Eigen::VectorXd dq_damped = J.transpose() * A.ldlt().solve(e);
+    const Eigen::VectorXd dq_gn =
+        Eigen::JacobiSVD<Eigen::MatrixXd>(J, Eigen::ComputeThinU | Eigen::ComputeThinV).solve(e);
+    double best_cost = cost;
+    std::vector<double> best_q;
+    Eigen::Matrix<double, 6, 1> best_e;
+    // Candidates: the damped step, and the Gauss-Newton step with backtracking (1, 1/2, 1/4,
+    // 1/8: near a fold the full step overshoots).
+    const std::pair<const Eigen::VectorXd*, double> candidates[] = {
+        {&dq_damped, 1.0}, {&dq_gn, 1.0}, {&dq_gn, 0.5}, {&dq_gn, 0.25}, {&dq_gn, 0.125}};
+    for (const auto& [dq, t] : candidates) {
+      if (!dq->allFinite()) continue;
+      std::vector<double> q_new = q;
+      for (std::size_t k = 0; k < n; ++k) q_new[k] += t * (*dq)[static_cast<Eigen::Index>(k)];
+      Eigen::Matrix<double, 6, 1> e_new;
+      evaluate(q_new, e_new, nullptr);
+      const double cost_new = e_new.squaredNorm();
+      if (cost_new < best_cost) {
+        best_cost = cost_new;
+        best_q = std::move(q_new);
+        best_e = e_new;
+      }
+    }
+    if (!best_q.empty()) {
+      q = std::move(best_q);
       evaluate(q, e, &J);
-      cost = cost_new;
-      lambda *= 0.1;  // towards Gauss-Newton near a regular solution (quadratic convergence)
+      cost = best_cost;
+      lambda *= 0.1;
     } else {
       lambda = std::max(lambda * 10, 1e-9);
       if (lambda > 1e6) break;  // no descent possible: a local minimum away from the target

@@ -33,8 +33,8 @@ std::size_t checkedIndex(const TriangleMesh& mesh, std::size_t t, int c, const c
 
 void requirePositiveFinite(double v, const char* fn, const char* what) {
   if (!(v > 0) || !std::isfinite(v))
-    throw std::invalid_argument(std::string(fn) + ": " + what + " must be positive and finite, got " +
-                                num(v));
+    throw std::invalid_argument(std::string(fn) + ": " + what +
+                                " must be positive and finite, got " + num(v));
 }
 
 }  // namespace
@@ -45,7 +45,8 @@ MeshTopology analyzeTopology(const TriangleMesh& mesh) {
   MeshTopology topo;
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
     std::array<std::size_t, 3> v{};
-    for (int c = 0; c < 3; ++c) v[static_cast<std::size_t>(c)] = checkedIndex(mesh, t, c, "analyzeTopology()");
+    for (int c = 0; c < 3; ++c)
+      v[static_cast<std::size_t>(c)] = checkedIndex(mesh, t, c, "analyzeTopology()");
     const bool repeated = v[0] == v[1] || v[1] == v[2] || v[0] == v[2];
     const Eigen::Vector3d& a = mesh.vertices[v[0]];
     const Eigen::Vector3d& b = mesh.vertices[v[1]];
@@ -95,13 +96,16 @@ MassProperties uniformMassProperties(const TriangleMesh& mesh, double mass) {
   for (const Eigen::Vector3d& p : mesh.vertices) r += p;
   if (!mesh.vertices.empty()) r /= static_cast<double>(mesh.vertices.size());
 
-  double six_v = 0;                                   // 6 * volume
-  Eigen::Vector3d first = Eigen::Vector3d::Zero();    // 24 * integral of x dV
-  Eigen::Matrix3d second = Eigen::Matrix3d::Zero();   // 120 * integral of x x^T dV
+  double six_v = 0;                                  // 6 * volume
+  Eigen::Vector3d first = Eigen::Vector3d::Zero();   // 24 * integral of x dV
+  Eigen::Matrix3d second = Eigen::Matrix3d::Zero();  // 120 * integral of x x^T dV
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
-    const Eigen::Vector3d a = mesh.vertices[checkedIndex(mesh, t, 0, "uniformMassProperties()")] - r;
-    const Eigen::Vector3d b = mesh.vertices[checkedIndex(mesh, t, 1, "uniformMassProperties()")] - r;
-    const Eigen::Vector3d c = mesh.vertices[checkedIndex(mesh, t, 2, "uniformMassProperties()")] - r;
+    const Eigen::Vector3d a =
+        mesh.vertices[checkedIndex(mesh, t, 0, "uniformMassProperties()")] - r;
+    const Eigen::Vector3d b =
+        mesh.vertices[checkedIndex(mesh, t, 1, "uniformMassProperties()")] - r;
+    const Eigen::Vector3d c =
+        mesh.vertices[checkedIndex(mesh, t, 2, "uniformMassProperties()")] - r;
     const double det = a.dot(b.cross(c));
     const Eigen::Vector3d s = a + b + c;
     six_v += det;
@@ -143,8 +147,8 @@ TriangleMesh transformed(const TriangleMesh& mesh, const Eigen::Isometry3d& X_AG
 
 TriangleMesh scaled(const TriangleMesh& mesh, const Eigen::Vector3d& scale) {
   if (!scale.allFinite())
-    throw std::invalid_argument("scaled(): scale (" + num(scale.x()) + ", " + num(scale.y()) + ", " +
-                                num(scale.z()) + ") is not finite");
+    throw std::invalid_argument("scaled(): scale (" + num(scale.x()) + ", " + num(scale.y()) +
+                                ", " + num(scale.z()) + ") is not finite");
   TriangleMesh out;
   out.vertices.reserve(mesh.vertices.size());
   for (const Eigen::Vector3d& p : mesh.vertices) out.vertices.push_back(p.cwiseProduct(scale));
@@ -158,7 +162,8 @@ void append(TriangleMesh& mesh, const TriangleMesh& other) {
   const int base = static_cast<int>(mesh.vertices.size());
   mesh.vertices.insert(mesh.vertices.end(), other.vertices.begin(), other.vertices.end());
   mesh.triangles.reserve(mesh.triangles.size() + other.triangles.size());
-  for (const auto& t : other.triangles) mesh.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
+  for (const auto& t : other.triangles)
+    mesh.triangles.push_back({t[0] + base, t[1] + base, t[2] + base});
 }
 
 TriangleMesh makeBox(const Eigen::Vector3d& size) {

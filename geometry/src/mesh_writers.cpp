@@ -142,8 +142,8 @@ void writeCollada(const TriangleMesh& mesh, const std::string& path, const std::
   s += "        <vertices id=\"" + id + "-vertices\">\n";
   s += "          <input semantic=\"POSITION\" source=\"#" + id + "-positions\"/>\n";
   s += "        </vertices>\n";
-  s += "        <triangles material=\"material0\" count=\"" + std::to_string(mesh.triangles.size()) +
-       "\">\n";
+  s += "        <triangles material=\"material0\" count=\"" +
+       std::to_string(mesh.triangles.size()) + "\">\n";
   s += "          <input semantic=\"VERTEX\" source=\"#" + id + "-vertices\" offset=\"0\"/>\n";
   s += "          <p>";
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {

@@ -21,9 +21,16 @@ std::vector<int> legLinks(const RobotModel& model, const RobotProfile& profile) 
   return out;
 }
 
-Eigen::Isometry3d standingBasePose(const RobotProfile& profile) {
+Eigen::Isometry3d standingBasePose(const RobotModel& model, const RobotProfile& profile) {
+  const auto X_WL = forwardKinematics(model, Eigen::Isometry3d::Identity(),
+                                      standingConfiguration(profile, model));
+  double z = 0;
+  for (const LegProfile* leg : {&profile.right_leg, &profile.left_leg})
+    z += (X_WL[static_cast<std::size_t>(model.linkIndex(leg->foot_link))] * leg->X_FS)
+             .translation()
+             .z();
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translation().z() = profile.standing_waist_height;
+  X.translation().z() = -0.5 * z;
   return X;
 }
 
@@ -51,7 +58,7 @@ ModelSummary summarize(const RobotModel& model, const RobotProfile* profile) {
     s.leg_mass = leg_mass;
     if (s.total_mass > 0) s.share_outside_legs = (s.total_mass - leg_mass) / s.total_mass;
     s.bbox_standing = collisionBoundingBox(
-        model, forwardKinematics(model, standingBasePose(*profile),
+        model, forwardKinematics(model, standingBasePose(model, *profile),
                                  standingConfiguration(*profile, model)));
   }
   s.warnings = model.warnings();

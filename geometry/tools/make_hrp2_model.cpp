@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -52,14 +53,17 @@ struct InternalError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/** Shortest decimal that reads back to the same double (at most 17 significant digits). */
+/** Shortest decimal that reads back to the same double (at most 17 significant digits), in
+ *  plain notation unless the magnitude needs an exponent. */
 std::string num(double v) {
   if (v == 0) return "0";  // also folds -0
+  const bool plain = std::abs(v) >= 1e-4 && std::abs(v) < 1e15;
   char buf[40];
   for (int precision = 1; precision <= 17; ++precision) {
     std::snprintf(buf, sizeof buf, "%.*g", precision, v);
-    if (std::strtod(buf, nullptr) == v) break;
+    if (std::strtod(buf, nullptr) == v && (!plain || !std::strchr(buf, 'e'))) return buf;
   }
+  std::snprintf(buf, sizeof buf, "%.17g", v);
   return buf;
 }
 
@@ -109,7 +113,8 @@ class Params {
     std::size_t start = 0;
     while (start <= path.size()) {
       const std::size_t dot = path.find('.', start);
-      const std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+      const std::string key =
+          path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
       sofar += (sofar.empty() ? "" : ".") + key;
       if (!at->is_object() || !at->contains(key)) fail(sofar, "is missing");
       at = &(*at)[key];
@@ -133,7 +138,8 @@ class Params {
 
   const json& value(const std::string& path, const std::string& unit) const {
     const json& e = node(path);
-    if (!e.is_object() || !e.contains("value")) fail(path, "must be an entry with value, unit, status, source");
+    if (!e.is_object() || !e.contains("value"))
+      fail(path, "must be an entry with value, unit, status, source");
     if (e["unit"] != unit)
       fail(path + ".unit", "must be \"" + unit + "\", got " + e["unit"].dump());
     return e["value"];
@@ -160,10 +166,12 @@ class Params {
     return static_cast<int>(v);
   }
 
-  std::vector<double> numbers(const std::string& path, const std::string& unit, std::size_t n) const {
+  std::vector<double> numbers(const std::string& path, const std::string& unit,
+                              std::size_t n) const {
     const json& v = value(path, unit);
     if (!v.is_array() || v.size() != n)
-      fail(path + ".value", "must be an array of " + std::to_string(n) + " numbers, got " + v.dump());
+      fail(path + ".value",
+           "must be an array of " + std::to_string(n) + " numbers, got " + v.dump());
     std::vector<double> out;
     for (std::size_t i = 0; i < n; ++i) {
       if (!v[i].is_number()) fail(path + ".value[" + std::to_string(i) + "]", "must be a number");
@@ -175,7 +183,9 @@ class Params {
   /** A [lo, hi] pair with lo < hi. */
   std::pair<double, double> range(const std::string& path, const std::string& unit) const {
     const std::vector<double> r = numbers(path, unit, 2);
-    if (!(r[0] < r[1])) fail(path + ".value", "must be [low, high] with low < high, got [" + num(r[0]) + ", " + num(r[1]) + "]");
+    if (!(r[0] < r[1]))
+      fail(path + ".value",
+           "must be [low, high] with low < high, got [" + num(r[0]) + ", " + num(r[1]) + "]");
     return {r[0], r[1]};
   }
 
@@ -215,7 +225,8 @@ class Params {
       checkEntry(j, path);
       return;
     }
-    if (j.is_number()) fail(path, "is a bare number; every number needs value, unit, status and source");
+    if (j.is_number())
+      fail(path, "is a bare number; every number needs value, unit, status and source");
     if (j.is_object())
       for (const auto& [key, value] : j.items()) walk(value, path.empty() ? key : path + "." + key);
     if (j.is_array())
@@ -225,7 +236,8 @@ class Params {
   void checkFinite(const json& v, const std::string& path) const {
     if (v.is_array()) {
       if (v.empty()) fail(path, "must not be empty");
-      for (std::size_t i = 0; i < v.size(); ++i) checkFinite(v[i], path + "[" + std::to_string(i) + "]");
+      for (std::size_t i = 0; i < v.size(); ++i)
+        checkFinite(v[i], path + "[" + std::to_string(i) + "]");
       return;
     }
     if (!v.is_number()) fail(path, "must be a number or an array of numbers, got " + v.dump());
@@ -239,7 +251,8 @@ class Params {
     checkFinite(e["value"], path + ".value");
     if (!e.contains("unit") || !e["unit"].is_string() || e["unit"].get<std::string>().empty())
       fail(path + ".unit", "must be a non-empty string");
-    if (!e.contains("status") || !e["status"].is_string() || !kStatuses.count(e["status"].get<std::string>()))
+    if (!e.contains("status") || !e["status"].is_string() ||
+        !kStatuses.count(e["status"].get<std::string>()))
       fail(path + ".status", "must be \"stated\", \"derived\" or \"assumed\"");
     if (!e.contains("source") || !e["source"].is_string() || e["source"].get<std::string>().empty())
       fail(path + ".source", "must name at least one source, e.g. \"[WG]\"");
@@ -251,7 +264,8 @@ class Params {
       const std::size_t close = src.find(']', at);
       if (close == std::string::npos) fail(path + ".source", "has an unclosed '['");
       const std::string key = src.substr(at + 1, close - at - 1);
-      if (!root_["sources"].contains(key)) fail(path + ".source", "names [" + key + "], which \"sources\" does not define");
+      if (!root_["sources"].contains(key))
+        fail(path + ".source", "names [" + key + "], which \"sources\" does not define");
       ++found;
       at = close;
     }
@@ -329,7 +343,8 @@ Polygon insetPolygon(const Polygon& p, double d) {
 /** Edge subdivision counts of a sharp polygon. */
 std::vector<int> edgeCounts(const Polygon& p, double max_edge) {
   std::vector<int> c;
-  for (std::size_t i = 0; i < p.size(); ++i) c.push_back(piecesFor((p[(i + 1) % p.size()] - p[i]).norm(), max_edge));
+  for (std::size_t i = 0; i < p.size(); ++i)
+    c.push_back(piecesFor((p[(i + 1) % p.size()] - p[i]).norm(), max_edge));
   return c;
 }
 
@@ -340,60 +355,83 @@ Polygon subdivided(const Polygon& p, const std::vector<int>& counts) {
   return out;
 }
 
-/** Fillet geometry of vertex i of a convex polygon: the two tangent points and the centre. */
+/** Fillet geometry of vertex i of a convex polygon: the two tangent points and the centre
+ *  (a sharp vertex, radius 0, has both tangent points at the vertex). */
 struct Fillet {
   Vector2d t_in, t_out, centre;
-  double a_in = 0, a_out = 0;  // angles of the tangent points about the centre, a_out - a_in in (-pi, pi)
+  double r = 0;
+  double a_in = 0,
+         a_out = 0;  // angles of the tangent points about the centre, a_out - a_in in (-pi, pi)
 };
 
-std::vector<Fillet> fillets(const Polygon& p, double r, const std::string& what) {
+std::vector<Fillet> fillets(const Polygon& p, const std::vector<double>& radii,
+                            const std::string& what) {
   const std::size_t n = p.size();
   std::vector<Fillet> out;
   for (std::size_t i = 0; i < n; ++i) {
     const Vector2d& prev = p[(i + n - 1) % n];
     const Vector2d& cur = p[i];
     const Vector2d& next = p[(i + 1) % n];
-    const Vector2d u1 = (prev - cur).normalized(), u2 = (next - cur).normalized();
-    const double theta = std::acos(std::clamp(u1.dot(u2), -1.0, 1.0));
-    const double t = r / std::tan(theta / 2);
-    if (t > 0.5 * (prev - cur).norm() + 1e-12 || t > 0.5 * (next - cur).norm() + 1e-12)
-      throw InputError(std::string(kTool) + ": " + what + ": fillet radius " + num(r) +
-                       " m is too large for the corner at (" + num(cur.x()) + ", " + num(cur.y()) + ")");
     Fillet f;
-    f.t_in = cur + t * u1;
-    f.t_out = cur + t * u2;
-    f.centre = cur + (r / std::sin(theta / 2)) * (u1 + u2).normalized();
-    f.a_in = std::atan2(f.t_in.y() - f.centre.y(), f.t_in.x() - f.centre.x());
-    f.a_out = std::atan2(f.t_out.y() - f.centre.y(), f.t_out.x() - f.centre.x());
-    double d = f.a_out - f.a_in;
-    while (d > kPi) d -= 2 * kPi;
-    while (d <= -kPi) d += 2 * kPi;
-    f.a_out = f.a_in + d;
+    f.r = radii[i];
+    f.t_in = f.t_out = f.centre = cur;
+    if (f.r > 0) {
+      const Vector2d u1 = (prev - cur).normalized(), u2 = (next - cur).normalized();
+      const double theta = std::acos(std::clamp(u1.dot(u2), -1.0, 1.0));
+      const double t = f.r / std::tan(theta / 2);
+      if (t > 0.5 * (prev - cur).norm() + 1e-12 || t > 0.5 * (next - cur).norm() + 1e-12)
+        throw InputError(std::string(kTool) + ": " + what + ": fillet radius " + num(f.r) +
+                         " m is too large for the corner at (" + num(cur.x()) + ", " +
+                         num(cur.y()) + ")");
+      f.t_in = cur + t * u1;
+      f.t_out = cur + t * u2;
+      f.centre = cur + (f.r / std::sin(theta / 2)) * (u1 + u2).normalized();
+      f.a_in = std::atan2(f.t_in.y() - f.centre.y(), f.t_in.x() - f.centre.x());
+      f.a_out = std::atan2(f.t_out.y() - f.centre.y(), f.t_out.x() - f.centre.x());
+      double d = f.a_out - f.a_in;
+      while (d > kPi) d -= 2 * kPi;
+      while (d <= -kPi) d += 2 * kPi;
+      f.a_out = f.a_in + d;
+    }
     out.push_back(f);
   }
   return out;
 }
 
 /** Straight-run counts of a filleted polygon. */
-std::vector<int> filletCounts(const Polygon& p, double r, double max_edge, const std::string& what) {
-  const std::vector<Fillet> f = fillets(p, r, what);
+std::vector<int> filletCounts(const Polygon& p, const std::vector<double>& radii, double max_edge,
+                              const std::string& what) {
+  const std::vector<Fillet> f = fillets(p, radii, what);
   std::vector<int> c;
   for (std::size_t i = 0; i < p.size(); ++i)
     c.push_back(piecesFor((f[(i + 1) % p.size()].t_in - f[i].t_out).norm(), max_edge));
   return c;
 }
 
-/** A convex polygon with rounded corners of radius r: arc_n pieces per corner, counts[i]
- *  pieces on the straight run after corner i. */
-Polygon filleted(const Polygon& p, double r, int arc_n, const std::vector<int>& counts, const std::string& what) {
-  const std::vector<Fillet> f = fillets(p, r, what);
+/** A convex polygon with rounded corners (radius radii[i] at vertex i, 0 for a sharp one):
+ *  arc_n pieces per rounded corner, counts[i] pieces on the straight run after vertex i. */
+Polygon filleted(const Polygon& p, const std::vector<double>& radii, int arc_n,
+                 const std::vector<int>& counts, const std::string& what) {
+  const std::vector<Fillet> f = fillets(p, radii, what);
   Polygon out;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    addArc(out, f[i].centre, r, f[i].a_in, f[i].a_out, arc_n);
+    if (f[i].r > 0) addArc(out, f[i].centre, f[i].r, f[i].a_in, f[i].a_out, arc_n);
     addLine(out, f[i].t_out, f[(i + 1) % p.size()].t_in, counts[i]);
   }
   return out;
 }
+
+std::vector<double> uniform(const Polygon& p, double r) { return std::vector<double>(p.size(), r); }
+
+/** Radii reduced by d (sharp corners stay sharp). */
+std::vector<double> shrunk(std::vector<double> radii, double d) {
+  for (double& r : radii)
+    if (r > 0) r -= d;
+  return radii;
+}
+
+/** Fails unless the polygon is counter-clockwise and strictly convex. */
+void requireConvex(const Params& P, const Polygon& poly, const std::string& field);
 
 Polygon rectangle(double x0, double x1, double y0, double y1) {
   return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
@@ -408,6 +446,17 @@ Polygon circle(const Vector2d& c, double r, int n) {
 int circlePoints(double r, double max_edge, int min_points) {
   const int n = std::max(min_points, piecesFor(2 * kPi * r, max_edge));
   return (n + 3) / 4 * 4;  // a multiple of 4: the extreme points along both axes are on it
+}
+
+void requireConvex(const Params& P, const Polygon& poly, const std::string& field) {
+  if (signedArea(poly) <= 0) P.fail(field, "must be counter-clockwise (x forward, z up)");
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const Vector2d& a = poly[i];
+    const Vector2d& b = poly[(i + 1) % poly.size()];
+    const Vector2d& c = poly[(i + 2) % poly.size()];
+    if (cross2(b - a, c - b) <= 0)
+      P.fail(field, "must be strictly convex (corner at (" + num(b.x()) + ", " + num(b.y()) + "))");
+  }
 }
 
 // ------------------------------------------------------------------------------------------
@@ -470,15 +519,18 @@ Vector2d fanCentre(const Polygon& p, const std::string& what) {
       }
     }
   if (!(best_margin > 1e-4))
-    throw InternalError(std::string(kTool) + ": " + what + ": an end outline is not star-shaped enough for a cap");
+    throw InternalError(std::string(kTool) + ": " + what +
+                        ": an end outline is not star-shaped enough for a cap");
   return best;
 }
 
 TriangleMesh loft(const std::vector<Section>& sections, Axis axis, const std::string& what) {
-  if (sections.size() < 2) throw InternalError(std::string(kTool) + ": " + what + ": a loft needs two sections");
+  if (sections.size() < 2)
+    throw InternalError(std::string(kTool) + ": " + what + ": a loft needs two sections");
   const std::size_t n = sections.front().outline.size();
   for (const Section& s : sections)
-    if (s.outline.size() != n) throw InternalError(std::string(kTool) + ": " + what + ": sections differ in size");
+    if (s.outline.size() != n)
+      throw InternalError(std::string(kTool) + ": " + what + ": sections differ in size");
   TriangleMesh m;
   for (const Section& s : sections)
     for (const Vector2d& p : s.outline) m.vertices.push_back(lift(p, axis, s.s));
@@ -503,20 +555,23 @@ TriangleMesh loft(const std::vector<Section>& sections, Axis axis, const std::st
 }
 
 /** An outline extruded along `axis` over [lo, hi], the end faces inset by `bevel`. */
-TriangleMesh bevelledExtrusion(const Polygon& full, const Polygon& inset, Axis axis, double lo, double hi,
-                               double bevel, const std::string& what) {
+TriangleMesh bevelledExtrusion(const Polygon& full, const Polygon& inset, Axis axis, double lo,
+                               double hi, double bevel, const std::string& what) {
   if (!(hi - lo > 2 * bevel) || !(bevel > 0))
     throw InputError(std::string(kTool) + ": " + what + ": extent " + num(hi - lo) +
-                     " m must exceed twice the bevel " + num(bevel) + " m (and the bevel must be positive)");
+                     " m must exceed twice the bevel " + num(bevel) +
+                     " m (and the bevel must be positive)");
   return loft({{lo, inset}, {lo + bevel, full}, {hi - bevel, full}, {hi, inset}}, axis, what);
 }
 
 /** A cylinder of radius r along `axis` over [lo, hi], bevelled ends. */
-TriangleMesh bevelledCylinder(double r, Axis axis, double lo, double hi, double bevel, double max_edge,
-                              int min_points, const std::string& what) {
-  if (!(r > bevel)) throw InputError(std::string(kTool) + ": " + what + ": radius must exceed the bevel");
+TriangleMesh bevelledCylinder(double r, Axis axis, double lo, double hi, double bevel,
+                              double max_edge, int min_points, const std::string& what) {
+  if (!(r > bevel))
+    throw InputError(std::string(kTool) + ": " + what + ": radius must exceed the bevel");
   const int n = circlePoints(r, max_edge, min_points);
-  return bevelledExtrusion(circle({0, 0}, r, n), circle({0, 0}, r - bevel, n), axis, lo, hi, bevel, what);
+  return bevelledExtrusion(circle({0, 0}, r, n), circle({0, 0}, r - bevel, n), axis, lo, hi, bevel,
+                           what);
 }
 
 /** Rounds every coordinate to 1e-9 m, so that last-bit differences in sin/cos cannot change
@@ -533,9 +588,9 @@ struct JointSpec {
   std::string name, parent, child;
   Vector3d xyz = Vector3d::Zero();  // joint frame origin in the parent link frame, m
   char axis = 'z';
-  double lower = 0, upper = 0;     // rad
-  double velocity = 0, effort = 0; // rad/s, N m
-  double half_sitting = 0;         // rad
+  double lower = 0, upper = 0;      // rad
+  double velocity = 0, effort = 0;  // rad/s, N m
+  double half_sitting = 0;          // rad
 };
 
 struct LinkSpec {
@@ -597,9 +652,10 @@ class Shapes {
 
   double r(const std::string& path) const { return P_.positive(path, "m", 1.0); }
 
-  TriangleMesh cylinder(const std::string& base, Axis axis, const std::string& range_key, double offset = 0) const {
+  /** A bevelled cylinder (housing, drum) along `axis` over the range `range_key`. */
+  TriangleMesh cylinder(const std::string& base, Axis axis, const std::string& range_key) const {
     const auto [lo, hi] = P_.range(base + "." + range_key, "m");
-    return bevelledCylinder(r(base + ".radius"), axis, lo + offset, hi + offset, r(base + ".bevel"), max_edge_,
+    return bevelledCylinder(r(base + ".radius"), axis, lo, hi, r(base + ".bevel"), max_edge_,
                             min_points_, base);
   }
 
@@ -607,39 +663,56 @@ class Shapes {
   TriangleMesh body() const {
     const std::string b = "shapes.BODY";
     Polygon profile;
-    for (const auto& row : P_.rows(b + ".profile_xz", "m", 2, 3)) profile.emplace_back(row[0], row[1]);
-    if (signedArea(profile) <= 0) P_.fail(b + ".profile_xz", "must be counter-clockwise (x forward, z up)");
-    for (std::size_t i = 0; i < profile.size(); ++i)
-      if (cross2(profile[(i + 1) % profile.size()] - profile[i],
-                 profile[(i + 2) % profile.size()] - profile[(i + 1) % profile.size()]) <= 0)
-        P_.fail(b + ".profile_xz", "must be strictly convex (corner " + std::to_string((i + 1) % profile.size()) + ")");
+    for (const auto& row : P_.rows(b + ".profile_xz", "m", 2, 3))
+      profile.emplace_back(row[0], row[1]);
+    requireConvex(P_, profile, b + ".profile_xz");
     const double fr = r(b + ".fillet_radius"), bevel = r(b + ".bevel"), hw = r(b + ".half_width");
     checkInput(P_, fr > bevel, b + ".fillet_radius", "must exceed the bevel");
-    const std::vector<int> counts = filletCounts(profile, fr, max_edge_, b);
-    const Polygon full = filleted(profile, fr, arc_n_, counts, b);
-    const Polygon inset = filleted(insetPolygon(profile, bevel), fr - bevel, arc_n_, counts, b);
+    const std::vector<double> radii = uniform(profile, fr);
+    const std::vector<int> counts = filletCounts(profile, radii, max_edge_, b);
+    const Polygon full = filleted(profile, radii, arc_n_, counts, b);
+    const Polygon inset =
+        filleted(insetPolygon(profile, bevel), shrunk(radii, bevel), arc_n_, counts, b);
     return bevelledExtrusion(full, inset, Axis::Y, -hw, hw, bevel, b);
   }
 
-  /** Chest: a y-loft of a rounded-rectangle torso outline ending in two shoulder stubs
-   *  coaxial with the shoulder pitch axes (outlines sampled at the same polar angles about the
-   *  shoulder axis so that the transition does not fold). */
+  /** Chest: a y-loft of the torso side outline ending in two shoulder stubs coaxial with the
+   *  shoulder pitch axes (outlines sampled at the same polar angles about the shoulder axis so
+   *  that the transition does not fold). The torso's underside is an arc about the chest pitch
+   *  axis with tangent chamfers, so that pitching the chest keeps it clear of the waist. */
   TriangleMesh chest(const Vector3d& shoulder) const {
     const std::string b = "shapes.CHEST_LINK1";
-    const auto [x0, x1] = P_.range(b + ".x_range", "m");
-    const auto [z0, z1] = P_.range(b + ".z_range", "m");
-    const double cr = r(b + ".corner_radius"), bevel = r(b + ".bevel"), hw = r(b + ".half_width");
+    const double rho = r(b + ".bottom_arc_radius");
+    const auto [a0, a1] = P_.range(b + ".bottom_arc_angles", "deg");
+    const int arc_pieces = P_.count(b + ".bottom_arc_pieces", 1, 64);
+    const double fr = r(b + ".fillet_radius"), bevel = r(b + ".bevel"), hw = r(b + ".half_width");
     const double sr = r(b + ".shoulder_radius"), send = r(b + ".shoulder_end");
+    Polygon outline;
+    std::vector<double> radii;
+    for (int k = 0; k <= arc_pieces; ++k) {
+      const double a = (a0 + (a1 - a0) * k / arc_pieces) * kPi / 180;
+      outline.emplace_back(rho * std::cos(a), rho * std::sin(a));
+      radii.push_back(0);
+    }
+    for (const auto& row : P_.rows(b + ".profile_xz", "m", 2, 2)) {
+      outline.emplace_back(row[0], row[1]);
+      radii.push_back(fr);
+    }
+    requireConvex(P_, outline, b + ".profile_xz");
+    checkInput(P_, fr > bevel, b + ".fillet_radius", "must exceed the bevel");
     const Vector2d c(shoulder.x(), shoulder.z());
-    checkInput(P_, c.x() - sr > x0 + bevel && c.x() + sr < x1 - bevel && c.y() - sr > z0 + bevel &&
-                       c.y() + sr < z1 - bevel,
-               b + ".shoulder_radius", "the shoulder stub must lie inside the torso outline");
-    checkInput(P_, send > hw + 0.01 + 0.5 * bevel, b + ".shoulder_end", "must exceed half_width + 0.01 m + bevel/2");
-    checkInput(P_, cr > bevel, b + ".corner_radius", "must exceed the bevel");
-    const Polygon rect = rectangle(x0, x1, z0, z1);
-    const std::vector<int> counts = filletCounts(rect, cr, max_edge_, b);
-    const Polygon torso = filleted(rect, cr, arc_n_, counts, b);
-    const Polygon torso_in = filleted(insetPolygon(rect, bevel), cr - bevel, arc_n_, counts, b);
+    const Polygon inner = insetPolygon(outline, bevel + sr);
+    for (std::size_t i = 0; i < inner.size(); ++i) {
+      const Vector2d e = inner[(i + 1) % inner.size()] - inner[i];
+      checkInput(P_, cross2(e, c - inner[i]) > 0, b + ".shoulder_radius",
+                 "the shoulder stub (about the shoulder axis) must lie inside the torso outline");
+    }
+    checkInput(P_, send > hw + 0.01 + 0.5 * bevel, b + ".shoulder_end",
+               "must exceed half_width + 0.01 m + bevel/2");
+    const std::vector<int> counts = filletCounts(outline, radii, max_edge_, b);
+    const Polygon torso = filleted(outline, radii, arc_n_, counts, b);
+    const Polygon torso_in =
+        filleted(insetPolygon(outline, bevel), shrunk(radii, bevel), arc_n_, counts, b);
     auto stub = [&](double radius) {
       Polygon out;
       for (const Vector2d& p : torso) {
@@ -671,7 +744,8 @@ class Shapes {
       const std::string f = path + ".value[" + std::to_string(i) + "]";
       checkInput(P_, s[2] - s[1] > 2 * s[4] + 1e-4 && 2 * s[3] > 2 * s[4] + 1e-4 && s[4] > 0, f,
                  "needs 0 < corner radius < half of each side (minus 0.05 mm)");
-      if (i > 0) checkInput(P_, s[0] != rows[i - 1][0], f, "z must differ from the previous section");
+      if (i > 0)
+        checkInput(P_, s[0] != rows[i - 1][0], f, "z must differ from the previous section");
       max_dx = std::max(max_dx, s[2] - s[1] - 2 * s[4]);
       max_dy = std::max(max_dy, 2 * s[3] - 2 * s[4]);
     }
@@ -679,7 +753,9 @@ class Shapes {
                                      piecesFor(max_dx, max_edge_), piecesFor(max_dy, max_edge_)};
     std::vector<Section> sections;
     for (const auto& s : rows)
-      sections.push_back({s[0] + z_offset, filleted(rectangle(s[1], s[2], -s[3], s[3]), s[4], arc_n_, counts, path)});
+      sections.push_back(
+          {s[0] + z_offset, filleted(rectangle(s[1], s[2], -s[3], s[3]),
+                                     uniform(rectangle(0, 1, 0, 1), s[4]), arc_n_, counts, path)});
     if (sections.front().s > sections.back().s) std::reverse(sections.begin(), sections.end());
     for (std::size_t i = 1; i < sections.size(); ++i)
       checkInput(P_, sections[i].s > sections[i - 1].s, path, "sections must be ordered in z");
@@ -695,8 +771,11 @@ class Shapes {
     const int n = circlePoints(rmax, max_edge_, min_points_);
     std::vector<Section> sec;
     for (std::size_t i = 0; i < rows.size(); ++i) {
-      checkInput(P_, rows[i][1] > bevel, base + ".sections.value[" + std::to_string(i) + "]", "radius must exceed the bevel");
-      if (i > 0) checkInput(P_, std::abs(rows[i][0] - rows[i - 1][0]) > 2 * bevel, base + ".sections", "sections closer than two bevels");
+      checkInput(P_, rows[i][1] > bevel, base + ".sections.value[" + std::to_string(i) + "]",
+                 "radius must exceed the bevel");
+      if (i > 0)
+        checkInput(P_, std::abs(rows[i][0] - rows[i - 1][0]) > 2 * bevel, base + ".sections",
+                   "sections closer than two bevels");
     }
     const bool down = rows.back()[0] < rows.front()[0];
     const double dir = down ? -1 : 1;  // from the first section towards the last
@@ -715,7 +794,8 @@ class Shapes {
     const std::string b = "shapes.leg.LINK2";
     const double r1 = r(b + ".hip_radius"), r2 = r(b + ".knee_radius"), bevel = r(b + ".bevel");
     const auto [y0, y1] = P_.range(b + ".y_range", "m");
-    checkInput(P_, r1 >= r2 && r1 - r2 < length, b + ".hip_radius", "must be >= knee_radius and within the thigh length");
+    checkInput(P_, r1 >= r2 && r1 - r2 < length, b + ".hip_radius",
+               "must be >= knee_radius and within the thigh length");
     checkInput(P_, r2 > bevel, b + ".knee_radius", "must exceed the bevel");
     const double alpha = std::asin((r1 - r2) / length);
     const int n1 = piecesFor(r1 * (kPi - 2 * alpha), max_edge_);
@@ -729,7 +809,8 @@ class Shapes {
       addLine(o, hip + a * Vector2d(std::cos(kPi - alpha), std::sin(kPi - alpha)),
               knee + c * Vector2d(std::cos(kPi - alpha), std::sin(kPi - alpha)), n2);
       addArc(o, knee, c, kPi - alpha, 2 * kPi + alpha, n3);
-      addLine(o, knee + c * Vector2d(std::cos(alpha), std::sin(alpha)), hip + a * Vector2d(std::cos(alpha), std::sin(alpha)), n2);
+      addLine(o, knee + c * Vector2d(std::cos(alpha), std::sin(alpha)),
+              hip + a * Vector2d(std::cos(alpha), std::sin(alpha)), n2);
       return o;
     };
     return bevelledExtrusion(outline(0), outline(bevel), Axis::Y, y0, y1, bevel, b);
@@ -740,20 +821,25 @@ class Shapes {
     const std::string b = "shapes.leg.LINK3";
     const double hw = r(b + ".half_width"), bevel = r(b + ".bevel");
     const std::vector<int> counts = edgeCounts(outline, max_edge_);
-    return bevelledExtrusion(subdivided(outline, counts), subdivided(insetPolygon(outline, bevel), counts), Axis::Y,
-                             -hw, hw, bevel, b);
+    return bevelledExtrusion(subdivided(outline, counts),
+                             subdivided(insetPolygon(outline, bevel), counts), Axis::Y, -hw, hw,
+                             bevel, b);
   }
 
   /** Foot: sole plate with an ankle housing (a half cylinder coaxial with the ankle pitch axis
    *  on a block down to the plate), one y-loft whose end outlines are the plate only. */
   TriangleMesh foot(double toe, double heel, double ankle_height, double sole_width) const {
     const std::string b = "shapes.leg.LINK5";
-    const double t = r(b + ".plate_thickness"), R = r(b + ".housing_radius"), H = r(b + ".housing_half_width");
+    const double t = r(b + ".plate_thickness"), R = r(b + ".housing_radius"),
+                 H = r(b + ".housing_half_width");
     const double bevel = r(b + ".bevel"), hb = r(b + ".housing_bevel");
     const double W = 0.5 * sole_width;
-    checkInput(P_, t < ankle_height - R, b + ".plate_thickness", "the plate must stay below the housing arc");
-    checkInput(P_, R + bevel < std::min(toe, heel), b + ".housing_radius", "must leave plate in front and behind");
-    checkInput(P_, H + 2 * bevel < W && H > 2 * hb + 0.002, b + ".housing_half_width", "must fit inside the sole width");
+    checkInput(P_, t < ankle_height - R, b + ".plate_thickness",
+               "the plate must stay below the housing arc");
+    checkInput(P_, R + bevel < std::min(toe, heel), b + ".housing_radius",
+               "must leave plate in front and behind");
+    checkInput(P_, H + 2 * bevel < W && H > 2 * hb + 0.002, b + ".housing_half_width",
+               "must fit inside the sole width");
     checkInput(P_, R > 2 * hb, b + ".housing_bevel", "must be small against housing_radius");
     const double z_sole = -ankle_height, z_top = -ankle_height + t;
     const int nb = piecesFor(toe + heel, max_edge_), nt = piecesFor(t, max_edge_);
@@ -818,11 +904,13 @@ Model buildModel(const Params& P) {
   const Vector3d chest = P.vector3("upper_body.chest_joint_offset", "m");
   const Vector3d head = P.vector3("upper_body.head_joint_offset", "m");
   const Vector3d shoulder = P.vector3("upper_body.shoulder_offset", "m");
-  checkInput(P, shoulder.y() < 0, "upper_body.shoulder_offset", "y must be negative (the right shoulder)");
+  checkInput(P, shoulder.y() < 0, "upper_body.shoulder_offset",
+             "y must be negative (the right shoulder)");
   const double upper_arm = P.positive("upper_body.upper_arm_length", "m", 2);
   const double forearm = P.positive("upper_body.forearm_length", "m", 2);
   const double wrist_yaw = P.number("upper_body.wrist_yaw_offset", "m");
-  checkInput(P, wrist_yaw >= 0 && wrist_yaw < forearm, "upper_body.wrist_yaw_offset", "must be in [0, forearm_length)");
+  checkInput(P, wrist_yaw >= 0 && wrist_yaw < forearm, "upper_body.wrist_yaw_offset",
+             "must be in [0, forearm_length)");
   const double hand_offset = P.positive("upper_body.hand_joint_offset", "m", 1);
 
   // Shank outline, knee frame (x forward, z up): the knee arc points, shin, calf.
@@ -832,7 +920,8 @@ Model buildModel(const Params& P) {
       m.shank_outline.emplace_back(kr * std::cos(deg(a)), kr * std::sin(deg(a)));
     const auto shin = P.numbers("shank_outline.shin", "m", 2);
     m.shank_outline.emplace_back(shin[0], shin[1]);
-    for (const auto& row : P.rows("shank_outline.calf", "m", 2, 1)) m.shank_outline.emplace_back(row[0], row[1]);
+    for (const auto& row : P.rows("shank_outline.calf", "m", 2, 1))
+      m.shank_outline.emplace_back(row[0], row[1]);
     // Rounded to 1e-9 like every generated coordinate, so the profile and the mesh agree exactly.
     for (Vector2d& p : m.shank_outline)
       for (int i = 0; i < 2; ++i) p[i] = std::round(p[i] * 1e9) / 1e9;
@@ -841,20 +930,26 @@ Model buildModel(const Params& P) {
   }
 
   // ---- masses
-  const double m_body = P.positive("masses.BODY", "kg", 100), m_c0 = P.positive("masses.CHEST_LINK0", "kg", 100);
-  const double m_c1 = P.positive("masses.CHEST_LINK1", "kg", 100), m_h0 = P.positive("masses.HEAD_LINK0", "kg", 100);
+  const double m_body = P.positive("masses.BODY", "kg", 100),
+               m_c0 = P.positive("masses.CHEST_LINK0", "kg", 100);
+  const double m_c1 = P.positive("masses.CHEST_LINK1", "kg", 100),
+               m_h0 = P.positive("masses.HEAD_LINK0", "kg", 100);
   const double m_h1 = P.positive("masses.HEAD_LINK1", "kg", 100);
-  std::vector<double> m_arm = P.numbers("masses.arm", "kg", 7), m_leg = P.numbers("masses.leg", "kg", 6);
+  std::vector<double> m_arm = P.numbers("masses.arm", "kg", 7),
+                      m_leg = P.numbers("masses.leg", "kg", 6);
   const std::vector<double> fingers = P.numbers("masses.fingers", "kg", 5);
-  for (std::size_t i = 0; i < 7; ++i) checkInput(P, m_arm[i] > 0, "masses.arm", "masses must be positive");
-  for (std::size_t i = 0; i < 6; ++i) checkInput(P, m_leg[i] > 0, "masses.leg", "masses must be positive");
+  for (std::size_t i = 0; i < 7; ++i)
+    checkInput(P, m_arm[i] > 0, "masses.arm", "masses must be positive");
+  for (std::size_t i = 0; i < 6; ++i)
+    checkInput(P, m_leg[i] > 0, "masses.leg", "masses must be positive");
   double finger_sum = 0;
   for (double f : fingers) {
     checkInput(P, f > 0, "masses.fingers", "masses must be positive");
     finger_sum += f;
   }
   const double hand_mass = P.positive("masses.hand_link_with_fingers", "kg", 100);
-  checkInput(P, std::abs(hand_mass - (m_arm[6] + finger_sum)) < 1e-9, "masses.hand_link_with_fingers",
+  checkInput(P, std::abs(hand_mass - (m_arm[6] + finger_sum)) < 1e-9,
+             "masses.hand_link_with_fingers",
              "must equal masses.arm[6] + the finger masses = " + num(m_arm[6] + finger_sum));
   m_arm[6] = hand_mass;
 
@@ -868,9 +963,11 @@ Model buildModel(const Params& P) {
   const double head_top = P.positive("shapes.HEAD_LINK1.top", "m", 1);
   {
     const double height = P.positive("whole_body.height", "m", 5);
-    const double expect = height - (m.thigh_length + m.shank_length + m.ankle_height) - chest.z() - head.z();
+    const double expect =
+        height - (m.thigh_length + m.shank_length + m.ankle_height) - chest.z() - head.z();
     checkInput(P, std::abs(head_top - expect) < 1e-9, "shapes.HEAD_LINK1.top",
-               "must equal whole_body.height - leg length - chest and head joint heights = " + num(expect));
+               "must equal whole_body.height - leg length - chest and head joint heights = " +
+                   num(expect));
     const auto rows = P.rows("shapes.HEAD_LINK1.sections", "m", 5, 2);
     checkInput(P, rows.back()[0] == head_top, "shapes.HEAD_LINK1.sections",
                "the last section must be at the head top " + num(head_top));
@@ -886,12 +983,16 @@ Model buildModel(const Params& P) {
   mesh["RARM_LINK1"] = S.cylinder("shapes.arm.LINK1", Axis::X, "x_range");
   mesh["RARM_LINK2"] = S.circleStack("shapes.arm.LINK2");
   mesh["RARM_LINK3"] = S.cylinder("shapes.arm.LINK3", Axis::Y, "y_range");
-  mesh["RARM_LINK4"] = S.circleStack("shapes.arm.LINK4", wrist_yaw);  // sections are below the elbow
+  mesh["RARM_LINK4"] =
+      S.circleStack("shapes.arm.LINK4", wrist_yaw);  // sections are below the elbow
   mesh["RARM_LINK5"] = S.cylinder("shapes.arm.LINK5", Axis::Y, "y_range");
   mesh["RARM_LINK6"] = S.roundedStack("shapes.arm.LINK6.sections");
   for (int i = 0; i < 7; ++i) {
-    if (i < 6) mesh["LLEG_LINK" + std::to_string(i)] = clearstep::scaled(mesh["RLEG_LINK" + std::to_string(i)], {1, -1, 1});
-    mesh["LARM_LINK" + std::to_string(i)] = clearstep::scaled(mesh["RARM_LINK" + std::to_string(i)], {1, -1, 1});
+    if (i < 6)
+      mesh["LLEG_LINK" + std::to_string(i)] =
+          clearstep::scaled(mesh["RLEG_LINK" + std::to_string(i)], {1, -1, 1});
+    mesh["LARM_LINK" + std::to_string(i)] =
+        clearstep::scaled(mesh["RARM_LINK" + std::to_string(i)], {1, -1, 1});
   }
 
   // ---- links, in tree order
@@ -905,7 +1006,8 @@ Model buildModel(const Params& P) {
   };
   auto limitsOf = [&](const std::string& base, bool left, const std::string& unit) {
     auto [lo, hi] = P.range(base + ".limits", unit);
-    if (left && P.flag(base + ".mirror_limits_for_left")) std::tie(lo, hi) = std::make_pair(-hi, -lo);
+    if (left && P.flag(base + ".mirror_limits_for_left"))
+      std::tie(lo, hi) = std::make_pair(-hi, -lo);
     return unit == "deg" ? std::make_pair(deg(lo), deg(hi)) : std::make_pair(lo, hi);
   };
   auto axisOf = [&](const std::string& base) {
@@ -927,20 +1029,23 @@ Model buildModel(const Params& P) {
     j.effort = P.positive(base + ".effort_limit", "N m", 10000);
     j.half_sitting = half_sitting;
     if (half_sitting < j.lower || half_sitting > j.upper)
-      P.fail(base + ".limits", "joint " + name + ": half-sitting " + num(half_sitting) + " rad is outside the limits");
+      P.fail(base + ".limits", "joint " + name + ": half-sitting " + num(half_sitting) +
+                                   " rad is outside the limits");
     m.joints.push_back(j);
   };
 
   addLink("BODY", m_body);
   const std::vector<double> leg_hs = P.numbers("legs.half_sitting", "deg", 6);
-  const char* leg_keys[6] = {"hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll"};
+  const char* leg_keys[6] = {"hip_yaw", "hip_roll",    "hip_pitch",
+                             "knee",    "ankle_pitch", "ankle_roll"};
   for (const bool left : {false, true}) {
     const std::string side = left ? "LLEG" : "RLEG";
     const double s = left ? -1 : 1;
     for (int i = 0; i < 6; ++i) {
       const std::string base = std::string("legs.joints.") + leg_keys[i];
       const std::string suffix = P.text(base + ".joint");
-      if (suffix != "JOINT" + std::to_string(i)) P.fail(base + ".joint", "must be \"JOINT" + std::to_string(i) + "\"");
+      if (suffix != "JOINT" + std::to_string(i))
+        P.fail(base + ".joint", "must be \"JOINT" + std::to_string(i) + "\"");
       Vector3d xyz = Vector3d::Zero();
       if (i == 0) xyz = Vector3d(hip.x(), s * hip.y(), hip.z());
       if (i == 3) xyz = Vector3d(0, -s * knee_y, -m.thigh_length);
@@ -952,25 +1057,29 @@ Model buildModel(const Params& P) {
     }
   }
   addLink("CHEST_LINK0", m_c0);
-  addJoint(P.text("upper_body.joints.chest_yaw.joint"), "BODY", "CHEST_LINK0", chest, "upper_body.joints.chest_yaw", false, 0);
+  addJoint(P.text("upper_body.joints.chest_yaw.joint"), "BODY", "CHEST_LINK0", chest,
+           "upper_body.joints.chest_yaw", false, 0);
   addLink("CHEST_LINK1", m_c1);
-  addJoint(P.text("upper_body.joints.chest_pitch.joint"), "CHEST_LINK0", "CHEST_LINK1", Vector3d::Zero(),
-           "upper_body.joints.chest_pitch", false, 0);
+  addJoint(P.text("upper_body.joints.chest_pitch.joint"), "CHEST_LINK0", "CHEST_LINK1",
+           Vector3d::Zero(), "upper_body.joints.chest_pitch", false, 0);
   addLink("HEAD_LINK0", m_h0);
-  addJoint(P.text("upper_body.joints.head_yaw.joint"), "CHEST_LINK1", "HEAD_LINK0", head, "upper_body.joints.head_yaw", false, 0);
+  addJoint(P.text("upper_body.joints.head_yaw.joint"), "CHEST_LINK1", "HEAD_LINK0", head,
+           "upper_body.joints.head_yaw", false, 0);
   addLink("HEAD_LINK1", m_h1);
-  addJoint(P.text("upper_body.joints.head_pitch.joint"), "HEAD_LINK0", "HEAD_LINK1", Vector3d::Zero(),
-           "upper_body.joints.head_pitch", false, 0);
+  addJoint(P.text("upper_body.joints.head_pitch.joint"), "HEAD_LINK0", "HEAD_LINK1",
+           Vector3d::Zero(), "upper_body.joints.head_pitch", false, 0);
   const std::vector<double> arm_hs = P.numbers("upper_body.arm_half_sitting", "deg", 6);
   const double hand_hs = P.number("upper_body.hand_half_sitting", "rad");
-  const char* arm_keys[7] = {"shoulder_pitch", "shoulder_roll", "shoulder_yaw", "elbow", "wrist_yaw", "wrist_pitch", "hand"};
+  const char* arm_keys[7] = {"shoulder_pitch", "shoulder_roll", "shoulder_yaw", "elbow",
+                             "wrist_yaw",      "wrist_pitch",   "hand"};
   for (const bool left : {false, true}) {
     const std::string side = left ? "LARM" : "RARM";
     const double s = left ? -1 : 1;
     for (int i = 0; i < 7; ++i) {
       const std::string base = std::string("upper_body.joints.") + arm_keys[i];
       const std::string suffix = P.text(base + ".joint");
-      if (suffix != "JOINT" + std::to_string(i)) P.fail(base + ".joint", "must be \"JOINT" + std::to_string(i) + "\"");
+      if (suffix != "JOINT" + std::to_string(i))
+        P.fail(base + ".joint", "must be \"JOINT" + std::to_string(i) + "\"");
       Vector3d xyz = Vector3d::Zero();
       if (i == 0) xyz = Vector3d(shoulder.x(), s * shoulder.y(), shoulder.z());
       if (i == 3) xyz = Vector3d(0, 0, -upper_arm);
@@ -990,12 +1099,15 @@ Model buildModel(const Params& P) {
   for (LinkSpec& l : m.links) {
     l.topology = clearstep::analyzeTopology(l.mesh);
     const std::size_t n = l.mesh.triangles.size();
-    if (!l.topology.consistentlyOriented() || l.topology.degenerate_triangles > 0 || n < 200 || n > 5000)
-      throw InternalError(std::string(kTool) + ": the mesh of " + l.name + " fails its checks: " +
-                          std::to_string(n) + " triangles, " + std::to_string(l.topology.boundary_edges) +
-                          " boundary, " + std::to_string(l.topology.nonmanifold_edges) + " non-manifold, " +
+    if (!l.topology.consistentlyOriented() || l.topology.degenerate_triangles > 0 || n < 200 ||
+        n > 5000)
+      throw InternalError(std::string(kTool) + ": the mesh of " + l.name +
+                          " fails its checks: " + std::to_string(n) + " triangles, " +
+                          std::to_string(l.topology.boundary_edges) + " boundary, " +
+                          std::to_string(l.topology.nonmanifold_edges) + " non-manifold, " +
                           std::to_string(l.topology.misoriented_edges) + " misoriented edges, " +
-                          std::to_string(l.topology.degenerate_triangles) + " degenerate triangles");
+                          std::to_string(l.topology.degenerate_triangles) +
+                          " degenerate triangles");
     l.inertial = clearstep::uniformMassProperties(l.mesh, l.mass);
   }
   check(m, m.links.size() == 31 && m.joints.size() == 30, "31 links and 30 revolute joints");
@@ -1013,21 +1125,25 @@ Model buildModel(const Params& P) {
   const double listed_share = P.positive("whole_body.mass_share_outside_legs", "%", 100);
   checkInput(P, std::abs(share - listed_share) < 0.05, "whole_body.mass_share_outside_legs",
              "is " + num(listed_share) + " % but the masses give " + sig(share, 4) + " %");
-  m.checks.push_back("total mass " + sig(total, 6) + " kg (listed " + num(listed) + " kg); share outside the legs " +
-                     sig(share, 4) + " % (listed " + num(listed_share) + " %)");
+  m.checks.push_back("total mass " + sig(total, 6) + " kg (listed " + num(listed) +
+                     " kg); share outside the legs " + sig(share, 4) + " % (listed " +
+                     num(listed_share) + " %)");
   checkInput(P, std::abs(-hip.y() + knee_y - 0.5 * step_width) < 1e-9, "legs.knee_lateral_offset",
-             "hip y " + num(-hip.y()) + " + knee offset " + num(knee_y) + " must equal half the step width " +
-                 num(0.5 * step_width));
-  m.checks.push_back("feet at y = +-" + num(-hip.y() + knee_y) + " m: half the step width " + num(step_width) + " m");
+             "hip y " + num(-hip.y()) + " + knee offset " + num(knee_y) +
+                 " must equal half the step width " + num(0.5 * step_width));
+  m.checks.push_back("feet at y = +-" + num(-hip.y() + knee_y) + " m: half the step width " +
+                     num(step_width) + " m");
 
   // Half-sitting: waist height from the leg angles, soles flat on the floor.
   m.waist_height = P.positive("legs.half_sitting_waist_height", "m", 5);
   {
     const double hp = deg(leg_hs[2]), kn = deg(leg_hs[3]);
-    const double computed = m.thigh_length * std::cos(hp) + m.shank_length * std::cos(hp + kn) + m.ankle_height;
+    const double computed =
+        m.thigh_length * std::cos(hp) + m.shank_length * std::cos(hp + kn) + m.ankle_height;
     checkInput(P, std::abs(computed - m.waist_height) < 1e-6, "legs.half_sitting_waist_height",
                "is " + num(m.waist_height) + " m but the leg angles give " + num(computed) + " m");
-    m.checks.push_back("half-sitting waist height " + num(m.waist_height) + " m = thigh cos(hip pitch) + shank cos(hip pitch + knee) + ankle height = " +
+    m.checks.push_back("half-sitting waist height " + num(m.waist_height) +
+                       " m = thigh cos(hip pitch) + shank cos(hip pitch + knee) + ankle height = " +
                        sig(computed, 9) + " m");
   }
   std::map<std::string, double> hs;
@@ -1039,9 +1155,11 @@ Model buildModel(const Params& P) {
     const Eigen::Isometry3d X_WS = X_hs.at(foot) * Eigen::Translation3d(0, 0, -m.ankle_height);
     const double y_expect = (foot[0] == 'R' ? -1 : 1) * 0.5 * step_width;
     const double tilt = Eigen::AngleAxisd(X_WS.linear()).angle();
-    check(m, std::abs(X_WS.translation().z()) < 1e-6 && std::abs(X_WS.translation().y() - y_expect) < 1e-9 && tilt < 1e-9,
-          std::string("half-sitting ") + foot + " sole at z = " + sig(X_WS.translation().z(), 3) + " m, y = " +
-              num(y_expect) + " m, flat");
+    check(m,
+          std::abs(X_WS.translation().z()) < 1e-6 &&
+              std::abs(X_WS.translation().y() - y_expect) < 1e-9 && tilt < 1e-9,
+          std::string("half-sitting ") + foot + " sole at z = " + sig(X_WS.translation().z(), 3) +
+              " m, y = " + num(y_expect) + " m, flat");
   }
   // Zero posture: overall dimensions against the stated height, width and depth.
   {
@@ -1049,11 +1167,15 @@ Model buildModel(const Params& P) {
     Eigen::AlignedBox3d box;
     for (const LinkSpec& l : m.links) box.extend(clearstep::boundingBox(l.mesh, X0.at(l.name)));
     const Vector3d size = box.sizes();
-    const double height = P.positive("whole_body.height", "m", 5), width = P.positive("whole_body.width", "m", 5);
+    const double height = P.positive("whole_body.height", "m", 5),
+                 width = P.positive("whole_body.width", "m", 5);
     const double depth = P.positive("whole_body.depth", "m", 5);
-    check(m, std::abs(size.z() - height) < 1e-6, "zero-posture height " + sig(size.z(), 6) + " m (stated " + num(height) + " m)");
-    check(m, std::abs(size.y() - width) < 0.002, "zero-posture width " + sig(size.y(), 6) + " m (stated " + num(width) + " m)");
-    check(m, std::abs(size.x() - depth) < 0.002, "zero-posture depth " + sig(size.x(), 6) + " m (stated " + num(depth) + " m)");
+    check(m, std::abs(size.z() - height) < 1e-6,
+          "zero-posture height " + sig(size.z(), 6) + " m (stated " + num(height) + " m)");
+    check(m, std::abs(size.y() - width) < 0.002,
+          "zero-posture width " + sig(size.y(), 6) + " m (stated " + num(width) + " m)");
+    check(m, std::abs(size.x() - depth) < 0.002,
+          "zero-posture depth " + sig(size.x(), 6) + " m (stated " + num(depth) + " m)");
   }
   return m;
 }
@@ -1072,9 +1194,11 @@ std::string urdf(const Model& m) {
   std::ostringstream s;
   s << "<?xml version=\"1.0\"?>\n";
   s << "<!-- Generated by clearstep_make_hrp2 from hrp2_parameters.json: do not edit, regenerate\n";
-  s << "     (see README.md). HRP-2-dimensioned model; link shapes and inertias are clearstep's. -->\n";
+  s << "     (see README.md). HRP-2-dimensioned model; link shapes and inertias are clearstep's. "
+       "-->\n";
   s << "<robot name=\"" << m.robot << "\">\n";
-  s << "  <material name=\"clearstep_grey\">\n    <color rgba=\"0.7 0.7 0.72 1\"/>\n  </material>\n";
+  s << "  <material name=\"clearstep_grey\">\n    <color rgba=\"0.7 0.7 0.72 1\"/>\n  "
+       "</material>\n";
   for (const LinkSpec& l : m.links) {
     const auto& I = l.inertial.I_Cm_G;
     Vector3d com = l.inertial.p_GCm;
@@ -1083,15 +1207,17 @@ std::string urdf(const Model& m) {
     s << "    <inertial>\n";
     s << "      <origin xyz=\"" << vec3(com) << "\" rpy=\"0 0 0\"/>\n";
     s << "      <mass value=\"" << num(l.mass) << "\"/>\n";
-    s << "      <inertia ixx=\"" << sig(I(0, 0), 9) << "\" ixy=\"" << sig(I(0, 1), 9) << "\" ixz=\"" << sig(I(0, 2), 9)
-      << "\" iyy=\"" << sig(I(1, 1), 9) << "\" iyz=\"" << sig(I(1, 2), 9) << "\" izz=\"" << sig(I(2, 2), 9)
-      << "\"/>\n";
+    s << "      <inertia ixx=\"" << sig(I(0, 0), 9) << "\" ixy=\"" << sig(I(0, 1), 9) << "\" ixz=\""
+      << sig(I(0, 2), 9) << "\" iyy=\"" << sig(I(1, 1), 9) << "\" iyz=\"" << sig(I(1, 2), 9)
+      << "\" izz=\"" << sig(I(2, 2), 9) << "\"/>\n";
     s << "    </inertial>\n";
     s << "    <visual>\n      <origin xyz=\"0 0 0\" rpy=\"0 0 0\"/>\n";
-    s << "      <geometry>\n        <mesh filename=\"meshes/" << l.name << ".dae\"/>\n      </geometry>\n";
+    s << "      <geometry>\n        <mesh filename=\"meshes/" << l.name
+      << ".dae\"/>\n      </geometry>\n";
     s << "      <material name=\"clearstep_grey\"/>\n    </visual>\n";
     s << "    <collision>\n      <origin xyz=\"0 0 0\" rpy=\"0 0 0\"/>\n";
-    s << "      <geometry>\n        <mesh filename=\"meshes/" << l.name << ".stl\"/>\n      </geometry>\n";
+    s << "      <geometry>\n        <mesh filename=\"meshes/" << l.name
+      << ".stl\"/>\n      </geometry>\n";
     s << "    </collision>\n";
     s << "  </link>\n";
   }
@@ -1102,8 +1228,8 @@ std::string urdf(const Model& m) {
     s << "    <child link=\"" << j.child << "\"/>\n";
     s << "    <origin xyz=\"" << vec3(j.xyz) << "\" rpy=\"0 0 0\"/>\n";
     s << "    <axis xyz=\"" << vec3(a) << "\"/>\n";
-    s << "    <limit lower=\"" << num(j.lower) << "\" upper=\"" << num(j.upper) << "\" velocity=\"" << num(j.velocity)
-      << "\" effort=\"" << num(j.effort) << "\"/>\n";
+    s << "    <limit lower=\"" << num(j.lower) << "\" upper=\"" << num(j.upper) << "\" velocity=\""
+      << num(j.velocity) << "\" effort=\"" << num(j.effort) << "\"/>\n";
     s << "  </joint>\n";
   }
   s << "</robot>\n";
@@ -1127,31 +1253,39 @@ json profile(const Model& m) {
     leg["thigh_link"] = pre + "_LINK2";
     leg["shank_link"] = pre + "_LINK3";
     leg["foot_link"] = pre + "_LINK5";
-    leg["sole"] = {{"xyz", json::array({0.0, 0.0, -m.ankle_height})}, {"rpy", json::array({0.0, 0.0, 0.0})}};
+    leg["sole"] = {{"xyz", json::array({0.0, 0.0, -m.ankle_height})},
+                   {"rpy", json::array({0.0, 0.0, 0.0})}};
     legs[side] = leg;
   }
   j["legs"] = legs;
-  j["foot"] = {{"toe_length", m.toe}, {"heel_length", m.heel}, {"ankle_height", m.ankle_height}, {"sole_width", m.sole_width}};
+  j["foot"] = {{"toe_length", m.toe},
+               {"heel_length", m.heel},
+               {"ankle_height", m.ankle_height},
+               {"sole_width", m.sole_width}};
   json outline;
   outline["thigh"] = json::array({point2({0, 0}), point2({0, -m.thigh_length})});
   json shank = json::array();
   for (const Vector2d& p : m.shank_outline) shank.push_back(point2(p));
   outline["shank"] = shank;
-  outline["foot"] = json::array({point2({0, 0}), point2({m.toe, -m.ankle_height}), point2({-m.heel, -m.ankle_height})});
+  outline["foot"] = json::array(
+      {point2({0, 0}), point2({m.toe, -m.ankle_height}), point2({-m.heel, -m.ankle_height})});
   j["sagittal_outline"] = outline;
   json posture;
   posture["waist_height"] = m.waist_height;
   json angles;
-  for (const JointSpec& jt : m.joints) angles[jt.name] = std::stod(sig(jt.half_sitting * 180.0 / kPi, 15));
+  for (const JointSpec& jt : m.joints)
+    angles[jt.name] = std::stod(sig(jt.half_sitting * 180.0 / kPi, 15));
   posture["joints_deg"] = angles;
   j["standing_posture"] = posture;
   json upper = json::array();
   for (const JointSpec& jt : m.joints)
-    if (jt.name.rfind("CHEST_", 0) == 0 || jt.name.find("ARM_") != std::string::npos) upper.push_back(jt.name);
+    if (jt.name.rfind("CHEST_", 0) == 0 || jt.name.find("ARM_") != std::string::npos)
+      upper.push_back(jt.name);
   j["upper_body_joints"] = upper;
   json excl = json::array();
   for (const JointSpec& jt : m.joints)
-    excl.push_back({{"pair", json::array({jt.parent, jt.child})}, {"reason", "adjacent: joint " + jt.name}});
+    excl.push_back(
+        {{"pair", json::array({jt.parent, jt.child})}, {"reason", "adjacent: joint " + jt.name}});
   j["self_collision_exclusions"] = excl;
   return j;
 }
@@ -1159,8 +1293,10 @@ json profile(const Model& m) {
 std::string mdEscape(std::string s) {
   std::string out;
   for (char c : s) {
-    if (c == '|') out += "\\|";
-    else out += c;
+    if (c == '|')
+      out += "\\|";
+    else
+      out += c;
   }
   return out;
 }
@@ -1170,96 +1306,155 @@ std::string readme(const Model& m, const Params& P, const std::string& params_na
   s << "# HRP-2 model for clearstep (generated)\n\n";
   s << "<!-- Generated by clearstep_make_hrp2 from " << params_name
     << ": do not edit, edit the parameter file and regenerate. -->\n\n";
-  s << "HRP-2's official model (OpenHRP VRML `hrp2_14`) is licensed and not public. This is clearstep's own\n"
-       "HRP-2-dimensioned model: the kinematics, joint limits and link masses are HRP-2's as published in public\n"
-       "sources; the link shapes, and therefore the link centres of mass and inertias, are ours, made to those\n"
-       "dimensions. Every number comes from `" << params_name << "`, where each carries its unit, source and status:\n\n"
+  s << "HRP-2's official model (OpenHRP VRML `hrp2_14`) is licensed and not public. This is "
+       "clearstep's own\n"
+       "HRP-2-dimensioned model: the kinematics, joint limits and link masses are HRP-2's as "
+       "published in public\n"
+       "sources; the link shapes, and therefore the link centres of mass and inertias, are ours, "
+       "made to those\n"
+       "dimensions. Every number comes from `"
+    << params_name
+    << "`, where each carries its unit, source and status:\n\n"
        "- **stated**: found in a public source;\n- **derived**: computed from stated values;\n"
        "- **assumed**: clearstep's choice where no public source exists.\n\n";
   s << "## Files\n\n"
        "| file | content |\n|---|---|\n"
-       "| `hrp2.urdf` | robot `" << m.robot << "`: " << m.links.size() << " links, " << m.joints.size()
+       "| `hrp2.urdf` | robot `"
+    << m.robot << "`: " << m.links.size() << " links, " << m.joints.size()
     << " revolute joints; visual meshes COLLADA, collision meshes STL |\n"
        "| `meshes/<LINK>.dae` | link mesh, COLLADA 1.4.1, `Z_UP`, metres, in the link frame |\n"
        "| `meshes/<LINK>.stl` | the same mesh, binary STL (single precision) |\n"
        "| `hrp2_profile.json` | what clearstep needs beyond the URDF (format below) |\n"
-       "| `" << params_name << "` | the one parameter file (input) |\n"
+       "| `"
+    << params_name
+    << "` | the one parameter file (input) |\n"
        "| `README.md` | this file (generated) |\n\n";
   s << "## Regenerating\n\n"
-       "```\nclearstep_make_hrp2 --params meshes/hrp2/" << params_name << " --out meshes/hrp2\n```\n\n"
-       "The output is deterministic (byte-identical on every run). The test `Hrp2Generated.FilesMatchGenerator`\n"
-       "(tests/geometry/test_hrp2_generated.cpp) regenerates the model into a temporary directory and fails,\n"
-       "naming the file, when a committed file differs. The generator refuses bad parameters with a message\n"
+       "```\nclearstep_make_hrp2 --params meshes/hrp2/"
+    << params_name
+    << " --out meshes/hrp2\n```\n\n"
+       "The output is deterministic (byte-identical on every run). The test "
+       "`Hrp2Generated.FilesMatchGenerator`\n"
+       "(tests/geometry/test_hrp2_generated.cpp) regenerates the model into a temporary directory "
+       "and fails,\n"
+       "naming the file, when a committed file differs. The generator refuses bad parameters with "
+       "a message\n"
        "naming the field, and checks its own output (below).\n\n";
 
   for (const std::string status : {"stated", "derived", "assumed"}) {
-    const std::string title = status == "stated"    ? "Stated: HRP-2's published numbers"
-                              : status == "derived" ? "Derived: computed from stated numbers"
-                                                    : "Assumed: clearstep's choices (no public source)";
-    s << "## " << title << "\n\n| parameter | value | unit | source | note |\n|---|---|---|---|---|\n";
+    const std::string title = status == "stated" ? "Stated: HRP-2's published numbers"
+                              : status == "derived"
+                                  ? "Derived: computed from stated numbers"
+                                  : "Assumed: clearstep's choices (no public source)";
+    s << "## " << title
+      << "\n\n| parameter | value | unit | source | note |\n|---|---|---|---|---|\n";
     for (const ParamRow& r : P.provenance())
       if (r.status == status)
-        s << "| `" << r.path << "` | " << r.value << " | " << r.unit << " | " << r.source << " | " << mdEscape(r.note)
-          << " |\n";
+        s << "| `" << r.path << "` | " << r.value << " | " << r.unit << " | " << r.source << " | "
+          << mdEscape(r.note) << " |\n";
     s << "\n";
   }
-  s << "Also assumed: uniform density within each link (" << mdEscape(P.text("inertia.density_model"))
-    << "); velocity and effort limits are placeholders for the URDF, not HRP-2 data.\n\n";
+  s << "Also assumed: " << mdEscape(P.text("inertia.density_model"))
+    << ". The velocity and effort limits are placeholders for the URDF, not HRP-2 data.\n\n";
   s << "Sources:\n\n";
-  for (const auto& [key, value] : P.root()["sources"].items()) s << "- [" << key << "] " << value.get<std::string>() << "\n";
+  for (const auto& [key, value] : P.root()["sources"].items())
+    s << "- [" << key << "] " << value.get<std::string>() << "\n";
   s << "\n";
 
-  s << "## Kinematic tree\n\nAll joint frames are parallel to the waist frame at zero posture (x forward, y left, z up);\n"
+  s << "## Kinematic tree\n\nAll joint frames are parallel to the waist frame at zero posture (x "
+       "forward, y left, z up);\n"
        "the child link frame is the joint frame. Limits in degrees (the hands in radians).\n\n"
-       "| joint | parent | child | origin in parent (m) | axis | limits | half-sitting |\n|---|---|---|---|---|---|---|\n";
+       "| joint | parent | child | origin in parent (m) | axis | limits | half-sitting "
+       "|\n|---|---|---|---|---|---|---|\n";
   for (const JointSpec& j : m.joints) {
     const bool hand = j.name.find("JOINT6") != std::string::npos;
     const double f = hand ? 1.0 : 180.0 / kPi;
-    s << "| " << j.name << " | " << j.parent << " | " << j.child << " | (" << num(j.xyz.x()) << ", " << num(j.xyz.y()) << ", "
-      << num(j.xyz.z()) << ") | " << j.axis << " | " << sig(j.lower * f, 6) << " ... " << sig(j.upper * f, 6)
-      << (hand ? " rad" : "") << " | " << sig(j.half_sitting * f, 6) << (hand ? " rad" : "") << " |\n";
+    s << "| " << j.name << " | " << j.parent << " | " << j.child << " | (" << num(j.xyz.x()) << ", "
+      << num(j.xyz.y()) << ", " << num(j.xyz.z()) << ") | " << j.axis << " | "
+      << sig(j.lower * f, 6) << " ... " << sig(j.upper * f, 6) << (hand ? " rad" : "") << " | "
+      << sig(j.half_sitting * f, 6) << (hand ? " rad" : "") << " |\n";
   }
-  s << "\n## Links\n\nMass stated [M] (the hand link carries the finger masses, derived); volume, centre of mass and\n"
-       "inertia from the mesh at uniform density (assumed). `hash` is `meshHash()` of the mesh as generated\n"
-       "(the COLLADA file holds these doubles exactly; the STL file rounds them to single precision).\n\n"
-       "| link | mass (kg) | triangles | volume (m^3) | CoM in link frame (m) | hash |\n|---|---|---|---|---|---|\n";
+  s << "\n## Links\n\nMass stated [M] (the hand link carries the finger masses, derived); volume, "
+       "centre of mass and\n"
+       "inertia from the mesh at uniform density (assumed). `hash` is `meshHash()` of the mesh as "
+       "generated\n"
+       "(the COLLADA file holds these doubles exactly; the STL file rounds them to single "
+       "precision).\n\n"
+       "| link | mass (kg) | triangles | volume (m^3) | CoM in link frame (m) | hash "
+       "|\n|---|---|---|---|---|---|\n";
   for (const LinkSpec& l : m.links) {
     const Vector3d c = l.inertial.p_GCm;
-    s << "| " << l.name << " | " << num(l.mass) << " | " << l.mesh.triangles.size() << " | " << sig(l.inertial.volume, 6)
-      << " | (" << sig(c.x(), 4) << ", " << sig(c.y(), 4) << ", " << sig(c.z(), 4) << ") | `" << clearstep::meshHash(l.mesh)
-      << "` |\n";
+    s << "| " << l.name << " | " << num(l.mass) << " | " << l.mesh.triangles.size() << " | "
+      << sig(l.inertial.volume, 6) << " | (" << sig(c.x(), 4) << ", " << sig(c.y(), 4) << ", "
+      << sig(c.z(), 4) << ") | `" << clearstep::meshHash(l.mesh) << "` |\n";
   }
   s << "\n## Checks done by the generator\n\n";
   for (const std::string& c : m.checks) s << "- " << c << "\n";
-  s << "\nEvery mesh is closed, consistently oriented (outward), has no degenerate triangle and has 200 to 5000\n"
-       "triangles. The tests also check >= 10 mm clearance between every non-adjacent pair of links at\n"
-       "half-sitting and for the legs over a grid of the step-over range, and that the shank mesh's x-z\n"
+  s << "\nEvery mesh is closed, consistently oriented (outward), has no degenerate triangle and "
+       "has 200 to 5000\n"
+       "triangles. The tests also check >= 10 mm clearance between every non-adjacent pair of "
+       "links at\n"
+       "half-sitting and for the legs over a grid of the step-over range, and that the shank "
+       "mesh's x-z\n"
        "silhouette is exactly `sagittal_outline.shank`.\n\n";
 
-  s << "## Link shapes\n\n"
-       "Closed triangle meshes lofted from cross-sections (bevelled extrusions, rounded rectangles, circles),\n"
-       "one mesh per link in the link frame. Parts that turn about a joint axis relative to a non-adjacent\n"
-       "link are made rotation-invariant about it where it matters: the thigh's hip end is a circle about the\n"
-       "hip pitch axis, the hip-roll link is a drum on the roll axis, the foot's ankle housing stays within\n"
-       "the housing radius of the ankle pitch axis (the shank outline keeps 0.062 m from it), the waist's\n"
-       "underside is chamfered clear of the thigh swept over hip pitch -125...42 deg and roll +-20 deg. The\n"
-       "shank is an extrusion of the published sagittal outline, so the planner's 2D check and the 3D check\n"
-       "see the same shank. The left side mirrors the right in y.\n\n";
-
+  s << "## Link shapes\n\n";
+  s << "Closed triangle meshes lofted from cross-sections (bevelled extrusions, rounded\n";
+  s << "rectangles, circles), one mesh per link in the link frame; the left side mirrors the "
+       "right\n";
+  s << "in y. Where a part turns about a joint axis relative to a non-adjacent link, it is made\n";
+  s << "rotation-invariant about that axis or kept inside a safe radius:\n\n";
+  s << "- the thigh's hip end is a circle about the hip pitch axis and the hip-roll link a drum "
+       "on\n";
+  s << "  the roll axis; the waist's underside is chamfered clear of the thigh swept over hip "
+       "pitch\n";
+  s << "  -125...42 deg and hip roll +-20 deg, and clear of the rear foot over the step-over "
+       "range;\n";
+  s << "- the shank is an extrusion of the published sagittal outline (its x-z silhouette is "
+       "exactly\n";
+  s << "  `sagittal_outline.shank`), so the planner's 2D check and the 3D check see the same "
+       "shank;\n";
+  s << "  its lowest edge keeps 0.062 m from the ankle, and the foot's ankle housing stays "
+       "within\n";
+  s << "  0.046 m of the ankle point, so the foot clears the shank over all ankle pitch and "
+       "roll;\n";
+  s << "- the chest's underside is an arc about the chest pitch axis with tangent chamfers: "
+       "chest\n";
+  s << "  pitch -5...30 deg (of its -5...60 deg range) and any chest yaw keep it clear of the "
+       "waist.\n";
+  s << "- the hip-yaw housing (LINK0 of each leg) lies inside the waist, out of the thigh's "
+       "way.\n\n";
+  s << "Not clear by 10 mm (single-joint sweeps from half-sitting with the parameters as\n";
+  s << "committed; the verifier reports such contacts): the two feet meet under large hip yaw or\n";
+  s << "roll (as on the real robot); elbow flexion beyond about 100 deg brings the forearm "
+       "within\n";
+  s << "10 mm of the upper arm (contact beyond about 107 deg); chest pitch beyond about 34 deg\n";
+  s << "brings the chest within 10 mm of the waist (contact at 40 deg); shoulder roll +10 deg\n";
+  s << "(inwards) brings the hand to about 6 mm from the thigh.\n\n";
   s << "## Profile format (`hrp2_profile.json`)\n\n"
-       "A JSON object read by `clearstep::loadProfile()`; lengths in metres, frames as in the URDF.\n\n"
+       "A JSON object read by `clearstep::loadProfile()`; lengths in metres, frames as in the "
+       "URDF.\n\n"
        "| field | meaning |\n|---|---|\n"
        "| `schema` | `\"clearstep-profile/1\"` |\n"
        "| `robot` | the URDF robot name; must match the model |\n"
        "| `waist_link` | the floating base link |\n"
-       "| `legs.right`, `legs.left` | `joints`: the six leg joints from the waist to the foot (hip yaw, hip roll, hip pitch, knee, ankle pitch, ankle roll); `thigh_link`, `shank_link`, `foot_link`; `sole`: the sole frame in the foot link frame, `xyz` (m) and `rpy` (rad), origin on the sole plane below the ankle, x forward, z up |\n"
-       "| `foot` | `toe_length` d1 and `heel_length` d2 (ankle to toe / heel along x), `ankle_height` h_f (ankle above the sole plane), `sole_width` (along y) |\n"
-       "| `sagittal_outline.thigh` | the thigh segment, hip point then knee point, (x, z) in the hip-pitch frame |\n"
+       "| `legs.right`, `legs.left` | `joints`: the six leg joints from the waist to the foot (hip "
+       "yaw, hip roll, hip pitch, knee, ankle pitch, ankle roll); `thigh_link`, `shank_link`, "
+       "`foot_link`; `sole`: the sole frame in the foot link frame, `xyz` (m) and `rpy` (rad), "
+       "origin on the sole plane below the ankle, x forward, z up |\n"
+       "| `foot` | `toe_length` d1 and `heel_length` d2 (ankle to toe / heel along x), "
+       "`ankle_height` h_f (ankle above the sole plane), `sole_width` (along y) |\n"
+       "| `sagittal_outline.thigh` | the thigh segment, hip point then knee point, (x, z) in the "
+       "hip-pitch frame |\n"
        "| `sagittal_outline.shank` | the shank polygon, (x, z) in the knee frame |\n"
-       "| `sagittal_outline.foot` | the foot triangle ankle, toe, heel, (x, z) in the ankle frame |\n"
-       "| `standing_posture` | `waist_height`: waist origin above the floor (m); `joints_deg`: joint positions in degrees (joints not listed are 0) |\n"
-       "| `upper_body_joints` | the joints used for balance (chest and arms; the head is kept fixed) |\n"
-       "| `self_collision_exclusions` | pairs of links never checked against each other, each `{\"pair\": [a, b], \"reason\": ...}`; here exactly the parent-child pairs of the tree |\n";
+       "| `sagittal_outline.foot` | the foot triangle ankle, toe, heel, (x, z) in the ankle frame "
+       "|\n"
+       "| `standing_posture` | `waist_height`: waist origin above the floor (m); `joints_deg`: "
+       "joint positions in degrees (joints not listed are 0) |\n"
+       "| `upper_body_joints` | the joints used for balance (chest and arms; the head is kept "
+       "fixed) |\n"
+       "| `self_collision_exclusions` | pairs of links never checked against each other, each "
+       "`{\"pair\": [a, b], \"reason\": ...}`; here exactly the parent-child pairs of the tree |\n";
   return s.str();
 }
 
@@ -1296,7 +1491,9 @@ int run(int argc, char** argv) {
   const fs::path out(out_dir);
   std::error_code ec;
   fs::create_directories(out / "meshes", ec);
-  if (ec) throw InputError(std::string(kTool) + ": cannot create " + (out / "meshes").string() + ": " + ec.message());
+  if (ec)
+    throw InputError(std::string(kTool) + ": cannot create " + (out / "meshes").string() + ": " +
+                     ec.message());
   for (const LinkSpec& l : m.links) {
     clearstep::writeCollada(l.mesh, (out / "meshes" / (l.name + ".dae")).string(), l.name);
     clearstep::writeStl(l.mesh, (out / "meshes" / (l.name + ".stl")).string(), l.name);
@@ -1305,7 +1502,8 @@ int run(int argc, char** argv) {
   writeText(out / "hrp2_profile.json", profile(m).dump(2) + "\n");
   writeText(out / "README.md", readme(m, P, fs::path(params_path).filename().string()));
   std::cout << kTool << ": wrote " << m.links.size() << " links (" << 2 * m.links.size()
-            << " mesh files), hrp2.urdf, hrp2_profile.json and README.md to " << out.string() << "\n";
+            << " mesh files), hrp2.urdf, hrp2_profile.json and README.md to " << out.string()
+            << "\n";
   return 0;
 }
 

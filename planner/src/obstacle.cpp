@@ -52,8 +52,8 @@ std::string shortDump(const json& j) {
  *  collapse). */
 class FieldTracker : public nlohmann::json_sax<json> {
  public:
-  std::string error;      ///< empty when the text parsed
-  std::string duplicate;  ///< a top-level field that appears twice
+  std::string error;                           ///< empty when the text parsed
+  std::string duplicate;                       ///< a top-level field that appears twice
   std::map<std::string, std::string> written;  ///< top-level floating fields as written
 
   bool null() override { return value(); }
@@ -123,8 +123,7 @@ Obstacle parse(const std::string& text, const std::string& label, const char* fn
   if (!tracker.duplicate.empty()) fail("field \"" + tracker.duplicate + "\" appears twice");
   const json j = json::parse(text);
   if (!j.is_object()) {
-    fail("the top level is " + std::string(j.type_name()) + " " + shortDump(j) +
-         ", not an object");
+    fail("the top level is " + std::string(j.type_name()) + " " + shortDump(j) + ", not an object");
   }
   for (const auto& item : j.items()) {
     const std::string& k = item.key();
@@ -133,7 +132,8 @@ Obstacle parse(const std::string& text, const std::string& label, const char* fn
            "); expected schema, depth, height, width");
     }
   }
-  if (!j.contains("schema")) fail("missing field \"schema\" (expected \"" + std::string(kSchema) + "\")");
+  if (!j.contains("schema"))
+    fail("missing field \"schema\" (expected \"" + std::string(kSchema) + "\")");
   const json& schema = j.at("schema");
   if (!schema.is_string()) {
     fail("field \"schema\" must be a string, got " + std::string(schema.type_name()) + " " +

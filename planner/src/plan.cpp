@@ -85,11 +85,12 @@ Plan::Plan(std::string robot, std::vector<std::string> joint_names,
     const std::string at = "waypoint " + std::to_string(k) + " (t = " + num(w.t) + " s)";
     if (!std::isfinite(w.t)) fail("waypoint " + std::to_string(k) + " has a non-finite time");
     if (k > 0 && !(w.t > waypoints_[k - 1].t))
-      fail(at + " is not after waypoint " + std::to_string(k - 1) + " (t = " +
-           num(waypoints_[k - 1].t) + " s): times must increase strictly");
+      fail(at + " is not after waypoint " + std::to_string(k - 1) +
+           " (t = " + num(waypoints_[k - 1].t) + " s): times must increase strictly");
     if (static_cast<std::size_t>(w.q.size()) != n || static_cast<std::size_t>(w.qdot.size()) != n)
       fail(at + " has " + std::to_string(w.q.size()) + " joint positions and " +
-           std::to_string(w.qdot.size()) + " velocities; plan has " + std::to_string(n) + " joints");
+           std::to_string(w.qdot.size()) + " velocities; plan has " + std::to_string(n) +
+           " joints");
     if (!w.q.allFinite() || !w.qdot.allFinite()) {
       for (std::size_t i = 0; i < n; ++i)
         if (!std::isfinite(w.q[static_cast<Eigen::Index>(i)]) ||
@@ -106,8 +107,8 @@ Plan::Plan(std::string robot, std::vector<std::string> joint_names,
   for (std::size_t s = 0; s < support_.size(); ++s) {
     const SupportInterval& iv = support_[s];
     if (!std::isfinite(iv.t_begin) || !std::isfinite(iv.t_end) || !(iv.t_end > iv.t_begin))
-      fail("support interval " + std::to_string(s) + " [" + num(iv.t_begin) + ", " +
-           num(iv.t_end) + "] s is empty or not finite");
+      fail("support interval " + std::to_string(s) + " [" + num(iv.t_begin) + ", " + num(iv.t_end) +
+           "] s is empty or not finite");
     if (s > 0 && std::abs(iv.t_begin - support_[s - 1].t_end) > eps)
       fail("support interval " + std::to_string(s) + " begins at " + num(iv.t_begin) +
            " s but the previous one ends at " + num(support_[s - 1].t_end) + " s");
@@ -118,12 +119,16 @@ Plan::Plan(std::string robot, std::vector<std::string> joint_names,
 
   for (std::size_t i = 0; i < n; ++i)
     joints_.push_back(hermiteSpline(
-        waypoints_, [](const PlanWaypoint& w, std::size_t j) { return w.q[static_cast<Eigen::Index>(j)]; },
-        [](const PlanWaypoint& w, std::size_t j) { return w.qdot[static_cast<Eigen::Index>(j)]; }, i));
+        waypoints_,
+        [](const PlanWaypoint& w, std::size_t j) { return w.q[static_cast<Eigen::Index>(j)]; },
+        [](const PlanWaypoint& w, std::size_t j) { return w.qdot[static_cast<Eigen::Index>(j)]; },
+        i));
   for (std::size_t c = 0; c < 3; ++c)
     base_.push_back(hermiteSpline(
-        waypoints_, [](const PlanWaypoint& w, std::size_t j) { return w.p_WB[static_cast<Eigen::Index>(j)]; },
-        [](const PlanWaypoint& w, std::size_t j) { return w.v_WB[static_cast<Eigen::Index>(j)]; }, c));
+        waypoints_,
+        [](const PlanWaypoint& w, std::size_t j) { return w.p_WB[static_cast<Eigen::Index>(j)]; },
+        [](const PlanWaypoint& w, std::size_t j) { return w.v_WB[static_cast<Eigen::Index>(j)]; },
+        c));
   for (const PiecewisePolynomial& j : joints_) joint_velocities_.push_back(j.derivative(1));
   for (const PiecewisePolynomial& c : base_) base_velocities_.push_back(c.derivative(1));
   for (std::size_t k = 0; k + 1 < waypoints_.size(); ++k) {

@@ -12,6 +12,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -49,7 +50,8 @@ std::string member(const std::string& path, const std::string& key) {
 }
 
 double finite(double v, const std::string& path) {
-  if (!std::isfinite(v)) writeFail(path, "value " + num(v) + " is not finite (JSON has no NaN or infinity)");
+  if (!std::isfinite(v))
+    writeFail(path, "value " + num(v) + " is not finite (JSON has no NaN or infinity)");
   return v;
 }
 
@@ -68,7 +70,8 @@ ojson quatWxyz(const Eigen::Quaterniond& q, const std::string& path) {
 ojson pose(const Eigen::Isometry3d& X, const std::string& path) {
   const Eigen::Matrix3d R = X.linear();
   if (!R.allFinite()) writeFail(path, "the rotation is not finite");
-  const double orthogonality = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  const double orthogonality =
+      (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
   if (orthogonality > kRotationTolerance || !(R.determinant() > 0))
     writeFail(path, "the linear part is not a rotation (|R^T R - I| = " + num(orthogonality) +
                         ", det = " + num(R.determinant()) + ")");
@@ -269,7 +272,8 @@ class Reader {
     return it == obj.end() ? nullptr : &*it;
   }
   double number(const json& v, const std::string& path, const char* unit) const {
-    if (!v.is_number()) fail(path, std::string("expected a number (") + unit + "), got " + describe(v));
+    if (!v.is_number())
+      fail(path, std::string("expected a number (") + unit + "), got " + describe(v));
     const double d = v.get<double>();
     if (!std::isfinite(d)) fail(path, "value " + shortDump(v) + " is not finite");
     return d;
@@ -322,7 +326,7 @@ class Reader {
 
  private:
   static std::string describe(const json& v) {
-    return std::string(v.type_name()) + " " + shortDump(v);
+    return v.is_null() ? std::string("null") : std::string(v.type_name()) + " " + shortDump(v);
   }
   std::string prefix_;
 
@@ -387,8 +391,8 @@ FrameTrack readTarget(const Reader& r, const json& j, const std::string& path,
     r.fail(tpath, std::to_string(t.size()) + " samples exceed the limit of " +
                       std::to_string(limits.max_waypoints));
   if (t.size() != poses.size())
-    r.fail(path, std::to_string(t.size()) + " times but " + std::to_string(poses.size()) +
-                     " poses");
+    r.fail(path,
+           std::to_string(t.size()) + " times but " + std::to_string(poses.size()) + " poses");
   for (std::size_t k = 0; k < t.size(); ++k) {
     const std::string at = indexed(tpath, k);
     track.t.push_back(r.number(t[k], at, "s"));
@@ -449,7 +453,8 @@ Plan parse(const std::string& text, const std::string& label, const char* fn,
   for (std::size_t k = 0; k < wps.size(); ++k) {
     const std::string path = indexed("waypoints", k);
     const json& w = r.object(wps[k], path);
-    r.onlyFields(w, path, {"t", "base_position", "base_orientation_wxyz", "base_velocity", "q", "qdot"});
+    r.onlyFields(w, path,
+                 {"t", "base_position", "base_orientation_wxyz", "base_velocity", "q", "qdot"});
     PlanWaypoint p;
     p.t = r.number(r.required(w, path, "t"), member(path, "t"), "s");
     if (k > 0 && !(p.t > waypoints.back().t))
@@ -475,8 +480,8 @@ Plan parse(const std::string& text, const std::string& label, const char* fn,
     out.t_begin = r.number(r.required(iv, path, "t_begin"), member(path, "t_begin"), "s");
     out.t_end = r.number(r.required(iv, path, "t_end"), member(path, "t_end"), "s");
     if (!(out.t_end > out.t_begin))
-      r.fail(path, "t_end = " + num(out.t_end) + " s is not after t_begin = " + num(out.t_begin) +
-                       " s");
+      r.fail(path,
+             "t_end = " + num(out.t_end) + " s is not after t_begin = " + num(out.t_begin) + " s");
     const std::string kind = r.text(r.required(iv, path, "support"), member(path, "support"));
     try {
       out.support = supportFromString(kind);
@@ -497,7 +502,8 @@ Plan parse(const std::string& text, const std::string& label, const char* fn,
 
   if (const json* g = r.optional(j, "generator")) plan->generator = r.text(*g, "generator");
   if (const json* o = r.optional(j, "obstacle")) plan->obstacle = readObstacleField(r, *o);
-  if (const json* x = r.optional(j, "obstacle_x")) plan->obstacle_x = r.number(*x, "obstacle_x", "m");
+  if (const json* x = r.optional(j, "obstacle_x"))
+    plan->obstacle_x = r.number(*x, "obstacle_x", "m");
   if (const json* p = r.optional(j, "parameters")) plan->parameters = readParameters(r, *p);
   if (const json* log = r.optional(j, "log")) {
     r.array(*log, "log");
@@ -599,7 +605,8 @@ std::string planToJson(const Plan& plan) {
   return out + "}\n";
 }
 
-Plan parsePlanJson(const std::string& text, const std::string& label, const PlanReadLimits& limits) {
+Plan parsePlanJson(const std::string& text, const std::string& label,
+                   const PlanReadLimits& limits) {
   return parse(text, label, "parsePlanJson", limits);
 }
 
@@ -622,8 +629,8 @@ Plan readPlan(const std::string& path, const PlanReadLimits& limits) {
 void writePlan(const Plan& plan, const std::string& path) {
   const std::string text = planToJson(plan);  // throws before any file is touched
   const std::string prefix = "writePlan(): " + path + ": ";
-  static std::mt19937_64 rng(std::random_device{}() ^
-                             static_cast<std::uint64_t>(::getpid()) << 32);
+  thread_local std::mt19937_64 rng(std::random_device{}() ^
+                                   (static_cast<std::uint64_t>(::getpid()) << 32));
   std::string tmp;
   int fd = -1;
   for (int attempt = 0; attempt < 16 && fd < 0; ++attempt) {

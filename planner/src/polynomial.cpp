@@ -136,8 +136,9 @@ Polynomial Polynomial::derivative(int k) const {
 std::vector<double> Polynomial::realRoots(double a, double b) const {
   checkInterval("Polynomial::realRoots", a, b);
   if (isZero()) {
-    throw std::invalid_argument("Polynomial::realRoots(): the zero polynomial vanishes on all of [" +
-                                num(a) + ", " + num(b) + "]");
+    throw std::invalid_argument(
+        "Polynomial::realRoots(): the zero polynomial vanishes on all of [" + num(a) + ", " +
+        num(b) + "]");
   }
   return rootsRecursive(*this, a, b);
 }

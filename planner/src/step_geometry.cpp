@@ -27,8 +27,8 @@ void checkFoot(const FootGeometry& foot, const char* fn) {
 
 void checkFinite(const char* fn, const char* name, double value, const char* unit) {
   if (!std::isfinite(value)) {
-    throw std::invalid_argument(std::string(fn) + "(): " + name + " = " + num(value) + " " +
-                                unit + " is not finite");
+    throw std::invalid_argument(std::string(fn) + "(): " + name + " = " + num(value) + " " + unit +
+                                " is not finite");
   }
 }
 
@@ -48,12 +48,12 @@ void checkObstacle(const Obstacle& o, const char* fn) {
 }
 
 void checkOptions(const InteriorPointOptions& opt, const char* fn) {
-  const std::pair<const char*, double> fields[] = {{"delta_x", opt.delta_x},
-                                                   {"delta_z", opt.delta_z},
-                                                   {"delta_x_far", opt.delta_x_far},
-                                                   {"delta_z_far", opt.delta_z_far},
-                                                   {"landing_clamp_margin",
-                                                    opt.landing_clamp_margin}};
+  const std::pair<const char*, double> fields[] = {
+      {"delta_x", opt.delta_x},
+      {"delta_z", opt.delta_z},
+      {"delta_x_far", opt.delta_x_far},
+      {"delta_z_far", opt.delta_z_far},
+      {"landing_clamp_margin", opt.landing_clamp_margin}};
   for (const auto& [name, value] : fields) {
     if (!std::isfinite(value) || value < 0) {
       throw std::invalid_argument(std::string(fn) + "(): option " + name + " = " + num(value) +
@@ -83,9 +83,9 @@ double heightRatio(double h, double h_max) {
   }
   checkPositive("heightRatio", "h_max", h_max);
   if (!(h < h_max)) {
-    throw std::invalid_argument("heightRatio(): h = " + num(h) + " m is not below h_max = " +
-                                num(h_max) + " m (r_h = " + num(h / h_max) +
-                                " must be in [0, 1); the obstacle is infeasible)");
+    throw std::invalid_argument(
+        "heightRatio(): h = " + num(h) + " m is not below h_max = " + num(h_max) +
+        " m (r_h = " + num(h / h_max) + " must be in [0, 1); the obstacle is infeasible)");
   }
   return h / h_max;
 }
@@ -101,8 +101,9 @@ double obstacleDistance(double s_l, double w, double r_h, const FootGeometry& fo
   const double d2 = foot.heel_length;
   const double gap = s_l - w - d1 - d2;
   if (gap < 0) {
-    throw std::invalid_argument("obstacleDistance(): s_l = " + num(s_l) + " m is shorter than w + d1 + d2 = " +
-                                num(w + d1 + d2) + " m; the obstacle does not fit between the feet");
+    throw std::invalid_argument("obstacleDistance(): s_l = " + num(s_l) +
+                                " m is shorter than w + d1 + d2 = " + num(w + d1 + d2) +
+                                " m; the obstacle does not fit between the feet");
   }
   return d1 + gap * (1 + r_h) / 2.0;
 }
@@ -142,15 +143,14 @@ SagittalPose touchDownPoint(double s_l, const FootGeometry& foot) {
   return SagittalPose{s_l, foot.ankle_height, 0.0};
 }
 
-InteriorPoints startInteriorPoints(double x_o, const Obstacle& obstacle,
-                                   const FootGeometry& foot) {
+InteriorPoints startInteriorPoints(double x_o, const Obstacle& obstacle, const FootGeometry& foot) {
   checkFoot(foot, "startInteriorPoints");
   checkObstacle(obstacle, "startInteriorPoints");
   checkFinite("startInteriorPoints", "x_o", x_o, "m");
   InteriorPoints p;
   p.f2 = SagittalPose{x_o - foot.toe_length, obstacle.height + foot.ankle_height, 0.0};
-  p.f3 = SagittalPose{x_o + obstacle.depth + foot.heel_length,
-                      obstacle.height + foot.ankle_height, 0.0};
+  p.f3 = SagittalPose{x_o + obstacle.depth + foot.heel_length, obstacle.height + foot.ankle_height,
+                      0.0};
   p.x3_unclamped = p.f3.x;
   return p;
 }

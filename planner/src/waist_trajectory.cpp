@@ -21,9 +21,9 @@ void checkPoint(const char* fn, const char* name, const Eigen::Vector3d& p) {
 
 }  // namespace
 
-std::array<Eigen::Vector3d, 4> equalRatioWaistPoints(const Eigen::Vector3d& p1,
-                                                     const Eigen::Vector3d& p4,
-                                                     const std::array<Eigen::Vector2d, 4>& foot_xz) {
+std::array<Eigen::Vector3d, 4> equalRatioWaistPoints(
+    const Eigen::Vector3d& p1, const Eigen::Vector3d& p4,
+    const std::array<Eigen::Vector2d, 4>& foot_xz) {
   checkPoint("equalRatioWaistPoints", "p1", p1);
   checkPoint("equalRatioWaistPoints", "p4", p4);
   std::array<double, 3> length{};
@@ -35,10 +35,9 @@ std::array<Eigen::Vector3d, 4> equalRatioWaistPoints(const Eigen::Vector3d& p1,
     }
     length[i] = (foot_xz[i + 1] - foot_xz[i]).norm();
     if (!(length[i] > 0)) {
-      throw std::invalid_argument("equalRatioWaistPoints(): foot points f" +
-                                  std::to_string(i + 1) + " and f" + std::to_string(i + 2) +
-                                  " coincide at (" + num(foot_xz[i].x()) + ", " +
-                                  num(foot_xz[i].y()) + ") m");
+      throw std::invalid_argument("equalRatioWaistPoints(): foot points f" + std::to_string(i + 1) +
+                                  " and f" + std::to_string(i + 2) + " coincide at (" +
+                                  num(foot_xz[i].x()) + ", " + num(foot_xz[i].y()) + ") m");
     }
   }
   const double total = length[0] + length[1] + length[2];
@@ -70,8 +69,8 @@ PiecewisePolynomial fitTwoQuartics(const std::array<double, 3>& values,
 }
 
 WaistTrajectory makeP0WaistTrajectory(const Eigen::Vector3d& p_start, const Eigen::Vector3d& p0,
-                                      const Eigen::Vector3d& p_end, double t_start,
-                                      double duration, const P0WaistOptions& options) {
+                                      const Eigen::Vector3d& p_end, double t_start, double duration,
+                                      const P0WaistOptions& options) {
   const char* fn = "makeP0WaistTrajectory";
   checkPoint(fn, "p_start", p_start);
   checkPoint(fn, "p0", p0);

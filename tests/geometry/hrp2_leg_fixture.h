@@ -63,8 +63,8 @@ inline Link makeLink(const std::string& name, double mass) {
 }
 
 inline Joint makeJoint(const std::string& name, JointType type, int parent, int child,
-                       const Eigen::Isometry3d& X_PJ, const Eigen::Vector3d& axis,
-                       double lower_deg, double upper_deg) {
+                       const Eigen::Isometry3d& X_PJ, const Eigen::Vector3d& axis, double lower_deg,
+                       double upper_deg) {
   Joint j;
   j.name = name;
   j.type = type;
@@ -126,14 +126,13 @@ inline Hrp2Legs makeHrp2Legs(const Hrp2LegOptions& options = {}) {
     auto J = [&](int k) { return prefix + "JOINT" + std::to_string(k); };
     const JointType R = JointType::Revolute;
     // Hip yaw, optionally tilted; the roll joint's frame undoes the tilt.
-    joints.push_back(makeJoint(J(0), R, 0, L[0],
-                               translation(0, sy * 0.060, 0) * rotation(ex, options.hip_yaw_tilt),
-                               yaw_sign * ez, alt ? -lim[0][1] : lim[0][0],
-                               alt ? -lim[0][0] : lim[0][1]));
+    joints.push_back(makeJoint(
+        J(0), R, 0, L[0], translation(0, sy * 0.060, 0) * rotation(ex, options.hip_yaw_tilt),
+        yaw_sign * ez, alt ? -lim[0][1] : lim[0][0], alt ? -lim[0][0] : lim[0][1]));
     joints.push_back(makeJoint(J(1), R, L[0], L[1], rotation(ex, -options.hip_yaw_tilt), ex,
                                lim[1][0], lim[1][1]));
-    joints.push_back(makeJoint(J(2), R, L[1], L[2], Eigen::Isometry3d::Identity(), ey, lim[2][0],
-                               lim[2][1]));
+    joints.push_back(
+        makeJoint(J(2), R, L[1], L[2], Eigen::Isometry3d::Identity(), ey, lim[2][0], lim[2][1]));
     int knee_parent = L[2];
     Eigen::Isometry3d X_knee = translation(0, sy * 0.035, -0.300);
     if (options.thigh_mount) {
@@ -150,8 +149,8 @@ inline Hrp2Legs makeHrp2Legs(const Hrp2LegOptions& options = {}) {
                                  ey, lim[4][0], lim[4][1]));
     } else {
       joints.push_back(makeJoint(J(3), R, knee_parent, L[3], X_knee, ey, lim[3][0], lim[3][1]));
-      joints.push_back(makeJoint(J(4), R, L[3], L[4], translation(0, 0, -0.300), ey, lim[4][0],
-                                 lim[4][1]));
+      joints.push_back(
+          makeJoint(J(4), R, L[3], L[4], translation(0, 0, -0.300), ey, lim[4][0], lim[4][1]));
     }
     joints.push_back(makeJoint(J(5), R, L[4], L[5], Eigen::Isometry3d::Identity(), roll6_sign * ex,
                                alt ? -lim[5][1] : lim[5][0], alt ? -lim[5][0] : lim[5][1]));
@@ -181,8 +180,7 @@ inline Hrp2Legs makeHrp2Legs(const Hrp2LegOptions& options = {}) {
     profile.standing_posture[std::string(p) + "JOINT3"] = degToRad(50);
     profile.standing_posture[std::string(p) + "JOINT4"] = degToRad(-24);
   }
-  return Hrp2Legs{RobotModel("hrp2_legs", std::move(links), std::move(joints)),
-                  std::move(profile)};
+  return Hrp2Legs{RobotModel("hrp2_legs", std::move(links), std::move(joints)), std::move(profile)};
 }
 
 }  // namespace clearstep::test

@@ -183,12 +183,18 @@ class Hrp2 : public ::testing::Test {
 TEST_F(Hrp2, HalfSittingSolesFlatOnTheFloor) {
   const RobotModel& m = *model_;
   EXPECT_EQ(m.nq(), 30);
+  // The stated half-sitting waist height is 0.648702 m [SOT], rounded to the micrometre:
+  // 0.3 cos 26° + 0.3 cos 24° + 0.105 = 0.6487021...
   EXPECT_NEAR(profile_->standing_waist_height, 0.648702, 1e-12);
-  const auto X = forwardKinematics(m, standingBasePose(*profile_), standingConfiguration(*profile_, m));
+  const Eigen::Isometry3d X_WB = standingBasePose(m, *profile_);
+  EXPECT_NEAR(X_WB.translation().z(), 0.648702, 1e-6);
+  const auto X = forwardKinematics(m, X_WB, standingConfiguration(*profile_, m));
   for (const LegProfile* leg : {&profile_->right_leg, &profile_->left_leg}) {
     const Eigen::Isometry3d X_WS = X[static_cast<std::size_t>(m.linkIndex(leg->foot_link))] * leg->X_FS;
     EXPECT_NEAR(X_WS.translation().z(), 0.0, 1e-9) << leg->name;
-    EXPECT_NEAR(X_WS.translation().x(), 0.0, 1e-9) << leg->name;
+    // Ahead of the hip by 0.3 sin 26° − 0.3 sin 24° (the thigh leans more than the shank).
+    EXPECT_NEAR(X_WS.translation().x(), 0.3 * std::sin(26 * M_PI / 180) - 0.3 * std::sin(24 * M_PI / 180), 1e-12)
+        << leg->name;
     EXPECT_NEAR(std::abs(X_WS.translation().y()), 0.095, 1e-9) << leg->name;
     EXPECT_EQ(X_WS.translation().y() < 0, leg->name == "right") << leg->name;
     // Flat: the sole's z axis is the world's.

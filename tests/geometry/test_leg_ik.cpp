@@ -50,8 +50,8 @@ double maxAbsDiff(const std::vector<double>& a, const std::vector<double>& b) {
 }
 
 /** Uniform joint vector inside the limits with the knee (chain index 3) flexed >= min_knee. */
-std::vector<double> randomLegQ(const RobotModel& model, const LegChain& chain,
-                               std::mt19937_64& rng, double min_knee = degToRad(5)) {
+std::vector<double> randomLegQ(const RobotModel& model, const LegChain& chain, std::mt19937_64& rng,
+                               double min_knee = degToRad(5)) {
   std::vector<double> q;
   for (std::size_t k = 0; k < chain.joints.size(); ++k) {
     const JointLimits& lim = model.joints()[static_cast<std::size_t>(chain.joints[k])].limits;
@@ -76,7 +76,8 @@ Eigen::VectorXd fullQ(const RobotModel& model, const LegChain& chain,
  *  H is the hip pitch joint origin, A the ankle roll joint origin (any points of those axes). */
 bool hipAboveAnkle(const RobotModel& model, const LegChain& chain, const std::vector<double>& q) {
   const auto X = forwardKinematics(model, Eigen::Isometry3d::Identity(), fullQ(model, chain, q));
-  const auto X0 = forwardKinematics(model, Eigen::Isometry3d::Identity(), model.zeroConfiguration());
+  const auto X0 =
+      forwardKinematics(model, Eigen::Isometry3d::Identity(), model.zeroConfiguration());
   const Joint& roll = model.joints()[static_cast<std::size_t>(chain.joints[5])];
   const Joint& pitch = model.joints()[static_cast<std::size_t>(chain.joints[2])];
   const auto l4 = static_cast<std::size_t>(roll.parent_link);
@@ -90,8 +91,8 @@ bool hipAboveAnkle(const RobotModel& model, const LegChain& chain, const std::ve
  *  independent of the solver's own Jacobian). */
 double minSingularValue(const RobotModel& model, const LegChain& chain,
                         const std::vector<double>& q) {
-  const Eigen::MatrixXd J = frameJacobian(model, Eigen::Isometry3d::Identity(),
-                                          fullQ(model, chain, q), chain.foot_link);
+  const Eigen::MatrixXd J =
+      frameJacobian(model, Eigen::Isometry3d::Identity(), fullQ(model, chain, q), chain.foot_link);
   Eigen::MatrixXd Jc(6, static_cast<Eigen::Index>(q.size()));
   for (std::size_t k = 0; k < q.size(); ++k)
     Jc.col(static_cast<Eigen::Index>(k)) = J.col(6 + chain.q[k]);
@@ -106,7 +107,7 @@ struct RoundTripStats {
   int cases = 0;
   double max_position = 0, max_orientation = 0, max_joint = 0;
   int max_iterations = 0;
-  int other_branch_cases = 0;  ///< generated on the hip-below ankle-roll branch
+  int other_branch_cases = 0;     ///< generated on the hip-below ankle-roll branch
   int other_branch_returned = 0;  ///< of those, returned on the hip-above branch (in limits)
 };
 
@@ -308,12 +309,13 @@ TEST(SolveLegAnalytic, RoundTripOnRandomReachablePosesEveryWriting) {
   RecordProperty("max_position_error_m", std::to_string(total.max_position));
   RecordProperty("max_orientation_error_rad", std::to_string(total.max_orientation));
   RecordProperty("max_joint_error_rad", std::to_string(total.max_joint));
-  std::printf("closed-form IK round trip, %d poses (HRP-2 legs, 4 writings): max position error "
-              "%.3g m, max orientation error %.3g rad, max joint difference %.3g rad on the "
-              "preferred branch; %d poses generated hip-below-ankle, %d of them solved on the "
-              "other (hip-above, within limits) branch\n",
-              cases, total.max_position, total.max_orientation, total.max_joint,
-              total.other_branch_cases, total.other_branch_returned);
+  std::printf(
+      "closed-form IK round trip, %d poses (HRP-2 legs, 4 writings): max position error "
+      "%.3g m, max orientation error %.3g rad, max joint difference %.3g rad on the "
+      "preferred branch; %d poses generated hip-below-ankle, %d of them solved on the "
+      "other (hip-above, within limits) branch\n",
+      cases, total.max_position, total.max_orientation, total.max_joint, total.other_branch_cases,
+      total.other_branch_returned);
 }
 
 TEST(SolveLegAnalytic, HalfSittingSolePoseGivesTheHalfSittingJoints) {
@@ -372,8 +374,7 @@ TEST(SolveLegAnalytic, BeyondFullLegLengthIsUnreachableNeverClamped) {
   EXPECT_NE(r.message.find("exceeds the full leg length 0.6 m by 0.1"), std::string::npos)
       << r.message;
   // The numeric solver does not converge there either, from a flexed start.
-  const LegIkResult n =
-      solveLegNumeric(legs.model, c, X, {0, 0, -0.3, 0.6, -0.3, 0});
+  const LegIkResult n = solveLegNumeric(legs.model, c, X, {0, 0, -0.3, 0.6, -0.3, 0});
   EXPECT_FALSE(n.reachable);
   EXPECT_FALSE(n.message.empty());
   // The hip closer to the ankle roll axis than the lateral offset 0.035 m: unreachable.
@@ -397,7 +398,8 @@ TEST(SolveLegAnalytic, TargetBeyondAJointLimitReportsThatJointAndAmount) {
         for (double excess : {1e-6, 0.01, 0.05}) {
           std::vector<double> q = randomLegQ(legs.model, c, rng, degToRad(20));
           q[k] = side == 0 ? lim.lower - excess : lim.upper + excess;
-          const LegIkResult r = solveLegAnalytic(legs.model, c, legForwardKinematics(legs.model, c, q));
+          const LegIkResult r =
+              solveLegAnalytic(legs.model, c, legForwardKinematics(legs.model, c, q));
           ASSERT_TRUE(r.reachable) << r.message;
           EXPECT_FALSE(r.within_limits);
           EXPECT_FALSE(r.ok());
@@ -407,8 +409,7 @@ TEST(SolveLegAnalytic, TargetBeyondAJointLimitReportsThatJointAndAmount) {
                 << leg->joints[k] << " side " << side << " joint " << m;
           }
           EXPECT_NE(r.message.find("'" + leg->joints[k] + "'"), std::string::npos) << r.message;
-          EXPECT_NE(r.message.find(side == 0 ? "below" : "above"), std::string::npos)
-              << r.message;
+          EXPECT_NE(r.message.find(side == 0 ? "below" : "above"), std::string::npos) << r.message;
           ++checked;
         }
       }
@@ -483,13 +484,14 @@ TEST(SolveLegNumeric, ConvergesFromNearbyStartAndAgreesWithClosedForm) {
   EXPECT_LT(max_vs_generating, 1e-8);
   EXPECT_LT(max_vs_analytic, 1e-8);
   EXPECT_GT(compared, 4000);
-  std::printf("numeric IK, %d poses from starts within 0.1 rad: all converged, max position "
-              "error %.3g m, max orientation error %.3g rad, max %d iterations; on %d "
-              "well-conditioned preferred-branch poses max |q_numeric - q_closed_form| = %.3g rad; "
-              "%d ill-conditioned poses (sigma_min < %.2g), %d of them solved on another "
-              "solution\n",
-              s.cases, s.max_position, s.max_orientation, s.max_iterations, compared,
-              max_vs_analytic, ill_conditioned, kWellConditioned, ill_other_solution);
+  std::printf(
+      "numeric IK, %d poses from starts within 0.1 rad: all converged, max position "
+      "error %.3g m, max orientation error %.3g rad, max %d iterations; on %d "
+      "well-conditioned preferred-branch poses max |q_numeric - q_closed_form| = %.3g rad; "
+      "%d ill-conditioned poses (sigma_min < %.2g), %d of them solved on another "
+      "solution\n",
+      s.cases, s.max_position, s.max_orientation, s.max_iterations, compared, max_vs_analytic,
+      ill_conditioned, kWellConditioned, ill_other_solution);
 }
 
 TEST(SolveLegNumeric, RotatedHipAxisIsNotAnalyticAndTheNumericSolverSolvesIt) {
@@ -524,15 +526,15 @@ TEST(SolveLegNumeric, RotatedHipAxisIsNotAnalyticAndTheNumericSolverSolvesIt) {
   EXPECT_LT(worst, 1e-9);
   EXPECT_LT(worst_q, 1e-8);
   EXPECT_GT(well_conditioned, 900);
-  std::printf("tilted hip yaw (not analytic), 1000 poses: max pose error %.3g, max joint "
-              "difference %.3g rad on %d well-conditioned poses\n",
-              worst, worst_q, well_conditioned);
+  std::printf(
+      "tilted hip yaw (not analytic), 1000 poses: max pose error %.3g, max joint "
+      "difference %.3g rad on %d well-conditioned poses\n",
+      worst, worst_q, well_conditioned);
 }
 
 // ---------------------------------------------------------------------------------------------
 TEST(LegIkModels, BundledHrp2UrdfLegsAreAnalyticAndRoundTrip) {
-  if (!std::filesystem::exists(test::hrp2Urdf()) ||
-      !std::filesystem::exists(test::hrp2Profile())) {
+  if (!std::filesystem::exists(test::hrp2Urdf()) || !std::filesystem::exists(test::hrp2Profile())) {
     GTEST_SKIP() << "SKIPPED: bundled HRP-2 model not found (" << test::hrp2Urdf() << ", "
                  << test::hrp2Profile() << ")";
   }
@@ -595,9 +597,10 @@ TEST(LegIkModels, Hrp4cLegsFromTheThirdPartyUrdf) {
     EXPECT_LT(worst, 1e-9);
     EXPECT_LT(worst_q, 1e-8);
     EXPECT_LT(worst_numeric, 1e-8);
-    std::printf("HRP-4C %s leg, 1000 poses: max pose error %.3g, max joint difference %.3g rad "
-                "(preferred branch), numeric vs generating q %.3g rad (well conditioned)\n",
-                side, worst, worst_q, worst_numeric);
+    std::printf(
+        "HRP-4C %s leg, 1000 poses: max pose error %.3g, max joint difference %.3g rad "
+        "(preferred branch), numeric vs generating q %.3g rad (well conditioned)\n",
+        side, worst, worst_q, worst_numeric);
   }
 }
 

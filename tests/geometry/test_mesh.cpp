@@ -54,12 +54,14 @@ Eigen::Isometry3d pose(const Vector3d& rpy, const Vector3d& t) {
 
 void expectMatrixNear(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b, double tol) {
   for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 3; ++j) EXPECT_NEAR(a(i, j), b(i, j), tol) << "entry (" << i << "," << j << ")";
+    for (int j = 0; j < 3; ++j)
+      EXPECT_NEAR(a(i, j), b(i, j), tol) << "entry (" << i << "," << j << ")";
 }
 
 void expectClosedOutward(const TriangleMesh& m) {
   const MeshTopology t = analyzeTopology(m);
-  EXPECT_TRUE(t.closed()) << t.boundary_edges << " boundary, " << t.nonmanifold_edges << " non-manifold";
+  EXPECT_TRUE(t.closed()) << t.boundary_edges << " boundary, " << t.nonmanifold_edges
+                          << " non-manifold";
   EXPECT_TRUE(t.consistentlyOriented()) << t.misoriented_edges << " misoriented";
   EXPECT_EQ(t.degenerate_triangles, 0u);
   EXPECT_GT(signedVolume(m), 0);
@@ -167,7 +169,7 @@ TEST(MeshTransform, MirroringScaleKeepsPositiveVolumeAndOrientation) {
   append(m, transformed(makeBox({0.1, 0.05, 0.02}), pose({0, 0, 0}, {0.1, 0.05, 0})));
   const double v = signedVolume(m);
   for (const Vector3d& s : {Vector3d(-1, 1, 1), Vector3d(1, -2, 1), Vector3d(-1, -1, -1),
-                           Vector3d(-1, -1, 1), Vector3d(2, 3, 4)}) {
+                            Vector3d(-1, -1, 1), Vector3d(2, 3, 4)}) {
     const TriangleMesh t = scaled(m, s);
     EXPECT_NEAR(signedVolume(t), v * std::abs(s.x() * s.y() * s.z()), 1e-15) << s.transpose();
     expectClosedOutward(t);
@@ -306,8 +308,9 @@ TEST(MeshHash, Fnv1aOverVertexAndIndexBytes) {
 float floatAt(const std::string& s, std::size_t at) {
   std::uint32_t bits = 0;
   for (int i = 0; i < 4; ++i)
-    bits |= static_cast<std::uint32_t>(static_cast<unsigned char>(s[at + static_cast<std::size_t>(i)]))
-            << (8 * i);
+    bits |=
+        static_cast<std::uint32_t>(static_cast<unsigned char>(s[at + static_cast<std::size_t>(i)]))
+        << (8 * i);
   float f = 0;
   std::memcpy(&f, &bits, 4);
   return f;
@@ -324,7 +327,8 @@ TEST(MeshWriters, BinaryStlLayout) {
   EXPECT_NE(s.rfind("solid", 0), 0u) << "a binary STL header must not start with 'solid'";
   std::uint32_t n = 0;
   for (int i = 0; i < 4; ++i)
-    n |= static_cast<std::uint32_t>(static_cast<unsigned char>(s[80 + static_cast<std::size_t>(i)])) << (8 * i);
+    n |= static_cast<std::uint32_t>(static_cast<unsigned char>(s[80 + static_cast<std::size_t>(i)]))
+         << (8 * i);
   EXPECT_EQ(n, m.triangles.size());
   for (std::size_t t = 0; t < m.triangles.size(); ++t) {
     const std::size_t rec = 84 + 50 * t;
@@ -334,7 +338,9 @@ TEST(MeshWriters, BinaryStlLayout) {
     for (std::size_t c = 0; c < 3; ++c) {
       for (std::size_t i = 0; i < 3; ++i) {
         const float f = floatAt(s, rec + 12 + 12 * c + 4 * i);
-        EXPECT_EQ(f, static_cast<float>(m.vertices[static_cast<std::size_t>(m.triangles[t][c])][static_cast<int>(i)]));
+        EXPECT_EQ(
+            f, static_cast<float>(
+                   m.vertices[static_cast<std::size_t>(m.triangles[t][c])][static_cast<int>(i)]));
         corner[c][static_cast<int>(i)] = f;
       }
     }
@@ -348,7 +354,8 @@ TEST(MeshWriters, BinaryStlLayout) {
 
 TEST(MeshWriters, ColladaStructureRoundTripsDoublesAndIsDeterministic) {
   const fs::path dir = scratchDir("dae");
-  const TriangleMesh m = transformed(makeSphere(0.07, 5, 7), pose({0.3, 0.2, 0.1}, {0.1, 0.2, 0.3}));
+  const TriangleMesh m =
+      transformed(makeSphere(0.07, 5, 7), pose({0.3, 0.2, 0.1}, {0.1, 0.2, 0.3}));
   const fs::path f1 = dir / "a.dae", f2 = dir / "b.dae";
   writeCollada(m, f1.string(), "LINK_A");
   writeCollada(m, f2.string(), "LINK_A");
@@ -359,7 +366,8 @@ TEST(MeshWriters, ColladaStructureRoundTripsDoublesAndIsDeterministic) {
   EXPECT_NE(s.find("<unit name=\"meter\" meter=\"1\"/>"), std::string::npos);
   EXPECT_NE(s.find("name=\"LINK_A\""), std::string::npos);
   std::smatch match;
-  ASSERT_TRUE(std::regex_search(s, match, std::regex("<float_array[^>]*count=\"(\\d+)\">([^<]*)<")));
+  ASSERT_TRUE(
+      std::regex_search(s, match, std::regex("<float_array[^>]*count=\"(\\d+)\">([^<]*)<")));
   EXPECT_EQ(std::stoul(match[1].str()), 3 * m.vertices.size());
   std::istringstream floats(match[2].str());
   for (const Vector3d& p : m.vertices)
@@ -368,7 +376,8 @@ TEST(MeshWriters, ColladaStructureRoundTripsDoublesAndIsDeterministic) {
       floats >> tok;
       EXPECT_EQ(std::strtod(tok.c_str(), nullptr), p[i]) << "17 digits must round-trip";
     }
-  ASSERT_TRUE(std::regex_search(s, match, std::regex("<triangles[^>]*count=\"(\\d+)\">[\\s\\S]*?<p>([^<]*)</p>")));
+  ASSERT_TRUE(std::regex_search(
+      s, match, std::regex("<triangles[^>]*count=\"(\\d+)\">[\\s\\S]*?<p>([^<]*)</p>")));
   EXPECT_EQ(std::stoul(match[1].str()), m.triangles.size());
   std::istringstream idx(match[2].str());
   for (const auto& t : m.triangles)
@@ -520,7 +529,8 @@ TEST(TriangleDistance, RandomPairsAgainstDenseSampling) {
       }
     sampled = std::sqrt(sampled);
     EXPECT_LE(r.distance, sampled + 1e-12) << "trial " << trial;
-    EXPECT_LE(sampled - r.distance, (longestEdge(a) + longestEdge(b)) / n + 1e-12) << "trial " << trial;
+    EXPECT_LE(sampled - r.distance, (longestEdge(a) + longestEdge(b)) / n + 1e-12)
+        << "trial " << trial;
     if (r.distance > 0) {
       ++positive;
       // Metamorphic: translate B by the separation towards A: it touches (distance ~0);
@@ -532,7 +542,8 @@ TEST(TriangleDistance, RandomPairsAgainstDenseSampling) {
         farther[k] += 0.01 * dir;
       }
       EXPECT_LT(triangleDistance(a, closer).distance, 1e-9) << "trial " << trial;
-      EXPECT_NEAR(triangleDistance(a, farther).distance, r.distance + 0.01, 1e-9) << "trial " << trial;
+      EXPECT_NEAR(triangleDistance(a, farther).distance, r.distance + 0.01, 1e-9)
+          << "trial " << trial;
     } else {
       ++zero;
       EXPECT_TRUE(trianglesIntersect(a, b));
@@ -544,8 +555,7 @@ TEST(TriangleDistance, RandomPairsAgainstDenseSampling) {
 
 TEST(TriangleDistance, SegmentsAndPoints) {
   // Parallel overlapping segments at distance 2.
-  SegmentClosestPoints s =
-      closestPointsOnSegments({0, 0, 0}, {4, 0, 0}, {1, 2, 0}, {6, 2, 0});
+  SegmentClosestPoints s = closestPointsOnSegments({0, 0, 0}, {4, 0, 0}, {1, 2, 0}, {6, 2, 0});
   EXPECT_NEAR(s.distance, 2, 1e-15);
   // Zero-length segment (a point) against a segment.
   s = closestPointsOnSegments({1, 1, 0}, {1, 1, 0}, {0, 0, 0}, {2, 0, 0});
@@ -605,8 +615,10 @@ TEST(MeshDistance, InvariantUnderCommonMotionSwapAndAgreesWithAllPairs) {
   // Witnesses lie on the reported triangles.
   Triangle3 A, B;
   for (std::size_t k = 0; k < 3; ++k) {
-    A[k] = X_WA * a.vertices[static_cast<std::size_t>(a.triangles[static_cast<std::size_t>(d.triangle_a)][k])];
-    B[k] = X_WB * b.vertices[static_cast<std::size_t>(b.triangles[static_cast<std::size_t>(d.triangle_b)][k])];
+    A[k] = X_WA * a.vertices[static_cast<std::size_t>(
+                      a.triangles[static_cast<std::size_t>(d.triangle_a)][k])];
+    B[k] = X_WB * b.vertices[static_cast<std::size_t>(
+                      b.triangles[static_cast<std::size_t>(d.triangle_b)][k])];
   }
   EXPECT_LT(pointTriangleReference(d.p_WA, A), 1e-12);
   EXPECT_LT(pointTriangleReference(d.p_WB, B), 1e-12);

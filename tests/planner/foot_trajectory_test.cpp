@@ -4,8 +4,8 @@
 // FootTrajectory built from them.
 #include <clearstep/planner/foot_trajectory.h>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include <array>
 #include <cmath>
@@ -261,11 +261,40 @@ TEST(ChordLengthKnots, FractionsOfThePolyline) {
   EXPECT_THROW(chordLengthKnots(bad, 0, 1), std::invalid_argument);
 }
 
+TEST(PolylineKnots, CentripetalAndUniformSpacing) {
+  // Chords 5, 5, 10. Centripetal weights sqrt(5), sqrt(5), sqrt(10) = sqrt(5) (1, 1, sqrt(2)):
+  // fractions 1 / (2 + sqrt(2)) and 2 / (2 + sqrt(2)). Uniform: 1/3 and 2/3.
+  const std::array<Eigen::Vector2d, 4> p{Eigen::Vector2d(0, 0), Eigen::Vector2d(3, 4),
+                                         Eigen::Vector2d(3, 9), Eigen::Vector2d(9, 17)};
+  const auto c = polylineKnots(p, 0.0, 1.0, KnotSpacing::Centripetal);
+  EXPECT_NEAR(c[1], 1 / (2 + std::sqrt(2.0)), 1e-15);
+  EXPECT_NEAR(c[2], 2 / (2 + std::sqrt(2.0)), 1e-15);
+  EXPECT_EQ(c[3], 1.0);
+  const auto u = polylineKnots(p, 1.0, 3.0, KnotSpacing::Uniform);
+  EXPECT_NEAR(u[1], 2.0, 1e-15);
+  EXPECT_NEAR(u[2], 3.0, 1e-15);
+  EXPECT_EQ(u[3], 4.0);
+  const auto d = polylineKnots(p, 0.0, 1.0, KnotSpacing::ChordLength);
+  EXPECT_EQ(d, chordLengthKnots(p, 0.0, 1.0));
+  auto coincident = p;
+  coincident[3] = coincident[2];
+  EXPECT_THROW(polylineKnots(coincident, 0, 1, KnotSpacing::Uniform), std::invalid_argument);
+  // The option reaches the trajectory; the default is chord length.
+  std::array<SagittalPose, 4> f;
+  for (int i = 0; i < 4; ++i) f[i] = SagittalPose{p[i].x(), p[i].y(), 0.0};
+  FootTrajectoryOptions opt;
+  EXPECT_EQ(opt.knot_spacing, KnotSpacing::ChordLength);
+  EXPECT_EQ(makeFootTrajectory(f, 0.0, 1.0).knots, chordLengthKnots(p, 0.0, 1.0));
+  opt.knot_spacing = KnotSpacing::Uniform;
+  const FootTrajectory t = makeFootTrajectory(f, 1.0, 3.0, opt);
+  EXPECT_EQ(t.knots, u);
+  EXPECT_NEAR(t.at(2.0).x, 3.0, 1e-12);
+}
+
 TEST(FootTrajectory, PassesThroughItsControlPointsAndRests) {
   // An HRP-2-sized step: f1 = (0, h_f), f4 = (0.45, h_f), interior points over a 0.15 m box.
   const std::array<SagittalPose, 4> f{SagittalPose{0, 0.105, 0}, SagittalPose{0.10, 0.26, -0.1},
-                                      SagittalPose{0.44, 0.26, 0.15},
-                                      SagittalPose{0.45, 0.105, 0}};
+                                      SagittalPose{0.44, 0.26, 0.15}, SagittalPose{0.45, 0.105, 0}};
   const FootTrajectory traj = makeFootTrajectory(f, 1.0, 3.0);
   EXPECT_EQ(traj.startTime(), 1.0);
   EXPECT_EQ(traj.endTime(), 4.0);

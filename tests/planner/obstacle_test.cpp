@@ -4,13 +4,13 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <stdexcept>
 #include <string>
-#include <unistd.h>
 
 namespace clearstep {
 namespace {
@@ -57,15 +57,16 @@ void expectContains(const std::string& what, const std::string& part) {
 }
 
 TEST_F(ObstacleFile, ReadsTheDocumentedFormat) {
-  const std::string path = write(
-      "box.json", R"({"schema": "clearstep-obstacle/1", "depth": 0.05, "height": 0.15, "width": 1.0})");
+  const std::string path =
+      write("box.json",
+            R"({"schema": "clearstep-obstacle/1", "depth": 0.05, "height": 0.15, "width": 1.0})");
   const Obstacle o = readObstacle(path);
   EXPECT_EQ(o.depth, 0.05);
   EXPECT_EQ(o.height, 0.15);
   EXPECT_EQ(o.width, 1.0);
   // Width is optional (default 1.0 m); integers are numbers.
-  const Obstacle p = parseObstacleJson(R"({"schema":"clearstep-obstacle/1","depth":1,"height":0.2})",
-                                       "inline");
+  const Obstacle p =
+      parseObstacleJson(R"({"schema":"clearstep-obstacle/1","depth":1,"height":0.2})", "inline");
   EXPECT_EQ(p.depth, 1.0);
   EXPECT_EQ(p.width, 1.0);
   EXPECT_EQ(Obstacle{}.width, 1.0);
@@ -167,17 +168,20 @@ TEST_F(ObstacleFile, ErrorMessagesNameFileFieldAndValue) {
 
 TEST(Obstacle, ValidateNamesFieldAndValue) {
   EXPECT_NO_THROW(validateObstacle(Obstacle{0.05, 0.15, 1.0}));
-  const std::string what =
-      messageOf<std::invalid_argument>([] { validateObstacle(Obstacle{0.05, 0.15, -2.0}); });
+  const std::string what = messageOf<std::invalid_argument>([] {
+    validateObstacle(Obstacle{0.05, 0.15, -2.0});
+  });
   EXPECT_EQ(what.rfind("validateObstacle(): ", 0), 0u) << what;
   expectContains(what, "width");
   expectContains(what, "-2");
-  expectContains(messageOf<std::invalid_argument>(
-                     [] { validateObstacle(Obstacle{std::nan(""), 0.15, 1.0}); }),
+  expectContains(messageOf<std::invalid_argument>([] {
+                   validateObstacle(Obstacle{std::nan(""), 0.15, 1.0});
+                 }),
                  "depth: value nan m is not finite");
-  expectContains(
-      messageOf<std::invalid_argument>([] { validateObstacle(Obstacle{0.05, 11.0, 1.0}); }),
-      "height: value 11 m exceeds the 10 m limit");
+  expectContains(messageOf<std::invalid_argument>([] {
+                   validateObstacle(Obstacle{0.05, 11.0, 1.0});
+                 }),
+                 "height: value 11 m exceeds the 10 m limit");
   EXPECT_THROW(validateObstacle(Obstacle{}), std::invalid_argument);  // depth 0 by default
 }
 

@@ -3,8 +3,8 @@
 // dense sampling.
 #include <clearstep/planner/polynomial.h>
 
-#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
+#include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <cmath>
@@ -181,7 +181,8 @@ TEST(Polynomial, RootsAgreeWithCompanionMatrixEigenvalues) {
       }
     }
     std::sort(real.begin(), real.end());
-    for (std::size_t i = 1; i < real.size(); ++i) ambiguous = ambiguous || real[i] - real[i - 1] < 1e-3;
+    for (std::size_t i = 1; i < real.size(); ++i)
+      ambiguous = ambiguous || real[i] - real[i - 1] < 1e-3;
     if (ambiguous) continue;
     const std::vector<double> found = Polynomial(c).realRoots(-1.5, 1.5);
     ASSERT_EQ(found.size(), real.size()) << "trial " << trial;
@@ -329,7 +330,8 @@ TEST(PiecewisePolynomial, ExtremaBoundDenseSamples) {
     std::vector<Polynomial> pieces;
     for (int i = 0; i < 4; ++i) {
       knots.push_back(knots.back() + gap(rng));
-      pieces.emplace_back(std::vector<double>{coef(rng), coef(rng), coef(rng), coef(rng), coef(rng)});
+      pieces.emplace_back(
+          std::vector<double>{coef(rng), coef(rng), coef(rng), coef(rng), coef(rng)});
     }
     const PiecewisePolynomial f(knots, pieces);
     const double a = f.startTime() + 0.1, b = f.endTime() - 0.2;

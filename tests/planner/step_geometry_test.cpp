@@ -3,8 +3,8 @@
 // independent rotation, limits of eq. (3), and input validation.
 #include <clearstep/planner/step_geometry.h>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include <cmath>
 #include <random>
@@ -199,10 +199,10 @@ TEST(StepGeometry, ToeAndHeelSitAtTheMarginsIndependentRotation) {
     const Obstacle o{0.05 + margin(rng), 0.1 + margin(rng), 1.0};
     const InteriorPoints p = interiorPoints(x_o, 5.0, o, a2, a3, foot, opt);  // never clamped
     ASSERT_FALSE(p.f3_clamped);
-    const Eigen::Vector2d toe = Eigen::Vector2d(p.f2.x, p.f2.z) +
-                                Eigen::Rotation2Dd(-a2) * Eigen::Vector2d(0.1356, -0.105);
-    const Eigen::Vector2d heel = Eigen::Vector2d(p.f3.x, p.f3.z) +
-                                 Eigen::Rotation2Dd(-a3) * Eigen::Vector2d(-0.105, -0.105);
+    const Eigen::Vector2d toe =
+        Eigen::Vector2d(p.f2.x, p.f2.z) + Eigen::Rotation2Dd(-a2) * Eigen::Vector2d(0.1356, -0.105);
+    const Eigen::Vector2d heel =
+        Eigen::Vector2d(p.f3.x, p.f3.z) + Eigen::Rotation2Dd(-a3) * Eigen::Vector2d(-0.105, -0.105);
     EXPECT_NEAR(toe.x(), x_o - opt.delta_x, 1e-12);
     EXPECT_NEAR(toe.y(), o.height + opt.delta_z, 1e-12);
     EXPECT_NEAR(heel.x(), x_o + o.depth + opt.delta_x_far, 1e-12);

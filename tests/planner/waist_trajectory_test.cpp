@@ -3,8 +3,8 @@
 // symmetry, independent global-time solution).
 #include <clearstep/planner/waist_trajectory.h>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include <array>
 #include <cmath>
@@ -48,8 +48,7 @@ TEST(EqualRatioWaistPoints, SegmentRatiosEqualTheFoots) {
 
 TEST(EqualRatioWaistTrajectory, UsesTheFootKnotsAndMovesInXOnly) {
   const std::array<SagittalPose, 4> f{SagittalPose{0, 0.105, 0}, SagittalPose{0.10, 0.26, -0.1},
-                                      SagittalPose{0.42, 0.26, 0.15},
-                                      SagittalPose{0.45, 0.105, 0}};
+                                      SagittalPose{0.42, 0.26, 0.15}, SagittalPose{0.45, 0.105, 0}};
   const FootTrajectory foot = makeFootTrajectory(f, 0.5, 3.0);
   const Eigen::Vector3d p1(0.0, -0.095, 0.59), p4(0.16, -0.095, 0.59);
   const WaistTrajectory w = makeEqualRatioWaistTrajectory(p1, p4, foot);

@@ -94,9 +94,8 @@ inline TestRobot makeTestBiped() {
   const double masses[6] = {1.23548, 0.80553, 2.07632, 1.74762, 0.65375, 1.63877};
   const Eigen::Vector3d coms[6] = {{0, 0, 0},     {0, 0, 0}, {0, 0, -0.15},
                                    {0, 0, -0.15}, {0, 0, 0}, {0.015, 0, -0.07}};
-  const Eigen::Vector3d boxes[6] = {{0.08, 0.08, 0.08}, {0.08, 0.08, 0.08},
-                                    {0.12, 0.1, 0.3},   {0.12, 0.1, 0.3},
-                                    {0.06, 0.06, 0.06}, {0.24, 0.138, 0.06}};
+  const Eigen::Vector3d boxes[6] = {{0.08, 0.08, 0.08}, {0.08, 0.08, 0.08}, {0.12, 0.1, 0.3},
+                                    {0.12, 0.1, 0.3},   {0.06, 0.06, 0.06}, {0.24, 0.138, 0.06}};
   RobotProfile profile;
   profile.robot_name = "test_biped";
   profile.waist_link = "WAIST";
@@ -112,12 +111,10 @@ inline TestRobot makeTestBiped() {
         lim[k][1] = -lo;
       }
     }
-    const Eigen::Isometry3d places[6] = {translation(0, sy * 0.060, 0),
-                                         Eigen::Isometry3d::Identity(),
-                                         Eigen::Isometry3d::Identity(),
-                                         translation(0, sy * 0.035, -0.300),
-                                         translation(0, 0, -0.300),
-                                         Eigen::Isometry3d::Identity()};
+    const Eigen::Isometry3d places[6] = {
+        translation(0, sy * 0.060, 0), Eigen::Isometry3d::Identity(),
+        Eigen::Isometry3d::Identity(), translation(0, sy * 0.035, -0.300),
+        translation(0, 0, -0.300),     Eigen::Isometry3d::Identity()};
     const Eigen::Vector3d axes[6] = {ez, ex, ey, ey, ey, ex};
     LegProfile leg;
     leg.name = right ? "right" : "left";
@@ -156,8 +153,8 @@ inline TestRobot makeTestBiped() {
                           Point2(-profile.heel_length, -profile.ankle_height)};
   RobotModel model("test_biped", std::move(links), std::move(joints));
   // Waist height that puts the right sole (and, by symmetry, the left) at z = 0.
-  const auto X_WL =
-      forwardKinematics(model, Eigen::Isometry3d::Identity(), standingConfiguration(profile, model));
+  const auto X_WL = forwardKinematics(model, Eigen::Isometry3d::Identity(),
+                                      standingConfiguration(profile, model));
   const Eigen::Isometry3d X_WS =
       X_WL[static_cast<std::size_t>(model.linkIndex("RLEG_LINK5"))] * profile.right_leg.X_FS;
   profile.standing_waist_height = -X_WS.translation().z();
@@ -223,8 +220,7 @@ inline Plan planFromFunction(const RobotModel& model, const std::vector<double>&
     w.qdot = (pp.q - pm.q) / (2 * dt);
     waypoints.push_back(std::move(w));
   }
-  if (support.empty())
-    support.push_back({times.front(), times.back(), Support::Double, "stand"});
+  if (support.empty()) support.push_back({times.front(), times.back(), Support::Double, "stand"});
   return Plan(model.name(), movingJointNames(model), std::move(waypoints), std::move(support));
 }
 
@@ -245,8 +241,7 @@ inline Plan planThroughWaypoints(const RobotModel& model, const Eigen::Isometry3
     w.qdot = qdot.at(k);
     waypoints.push_back(std::move(w));
   }
-  if (support.empty())
-    support.push_back({times.front(), times.back(), Support::Double, "stand"});
+  if (support.empty()) support.push_back({times.front(), times.back(), Support::Double, "stand"});
   return Plan(model.name(), movingJointNames(model), std::move(waypoints), std::move(support));
 }
 
@@ -255,8 +250,8 @@ inline Plan standingPlan(const TestRobot& robot, double duration = 1.0,
                          std::vector<SupportInterval> support = {}) {
   const FixturePose pose{standingBasePose(robot.profile),
                          standingConfiguration(robot.profile, robot.model)};
-  return planFromFunction(robot.model, linspace(0, duration, 5),
-                          [pose](double) { return pose; }, std::move(support));
+  return planFromFunction(
+      robot.model, linspace(0, duration, 5), [pose](double) { return pose; }, std::move(support));
 }
 
 }  // namespace clearstep::test

@@ -22,7 +22,8 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
  *  rounding allowance) so the hull distance stays a lower bound. */
 constexpr double kGjkTolerance = 1e-7;
 constexpr double kGjkGuard = 2 * kGjkTolerance + 1e-9;
-/** FCL's triangle distances are exact up to rounding; keep a small guard. */
+/** FCL's triangle distances are exact up to rounding; a distance must exceed the required one
+ *  by at least this much (or the ambiguity band, if larger) to certify. */
 constexpr double kMeshGuard = 1e-9;
 
 fcl::Transform3d toFcl(const Eigen::Isometry3d& X) {
@@ -318,6 +319,7 @@ class Certifier {
         B = &cm_.obstacles[static_cast<std::size_t>(spec.body_b)];
       }
       const double need = spec.margin + mu;
+      const double guard = std::max(kMeshGuard, opt_.ambiguity_band_m);
       auto certify = [&](double lower_bound) {
         acc.certified_time += span;
         acc.result.certified_lower_bound = std::min(acc.result.certified_lower_bound, lower_bound - mu);
@@ -333,7 +335,7 @@ class Certifier {
           bd.p_WB = Eigen::Vector3d(bd.p_WA.x(), bd.p_WA.y(), 0.0);
         }
         if (active) record(p, tm, d, &bd);
-        if (d - kMeshGuard > need) {
+        if (d - guard > need) {
           certify(d);
           continue;
         }
@@ -358,13 +360,14 @@ class Certifier {
           if (contained) d = 0;
         }
         if (active) record(p, tm, d, &bd);
-        if (!contained && d - kMeshGuard > need) {
+        if (!contained && d - guard > need) {
           certify(d);
           continue;
         }
       }
       // Not certified on this node. Decide the instant tm itself.
       bool violated_here = false;
+      bool ambiguous_here = false;  // within the band of the margin, exactly not below it
       if (active) {
         if (contained) {
           addViolation(p, tm, 0.0, bd, true, "body contained in the other (no surface contact)");
@@ -387,7 +390,11 @@ class Certifier {
             addViolation(p, tm, ex.intersecting ? 0.0 : ex.distance, bd, true,
                          ex.intersecting ? "surfaces intersect (exact)" : "closer than the margin (exact)");
             violated_here = true;
+          } else {
+            ambiguous_here = true;
           }
+        } else if (!B && d < spec.margin + guard && d >= spec.margin) {
+          ambiguous_here = true;
         } else if (d < spec.margin) {  // floor below its (negative) margin: exact by construction
           addViolation(p, tm, d, bd, false, B ? "closer than the margin" : "below the floor beyond its tolerance");
           violated_here = true;
@@ -395,7 +402,10 @@ class Certifier {
       }
       const double width = tb - ta;
       if (violated_here && width <= opt_.sample_period_s) continue;  // located to the sample period
-      if (node.depth >= opt_.max_bisection_depth) {
+      // Bisection cannot resolve a distance that stays within the band of the margin: give up on
+      // such a stretch once it is as short as the sample period.
+      const bool stuck = ambiguous_here && width <= opt_.sample_period_s;
+      if (stuck || node.depth >= opt_.max_bisection_depth) {
         if (!violated_here) {
           acc.result.undecided = true;
           Violation u;
@@ -406,8 +416,9 @@ class Certifier {
           u.signed_distance = d;
           u.p_WA = bd.p_WA;
           u.p_WB = bd.p_WB;
-          u.detail = "bisection depth limit " + std::to_string(opt_.max_bisection_depth) +
-                     " reached on [" + fmt(ta, 9) + ", " + fmt(tb, 9) + "] s: distance " + fmt(d, 9) +
+          u.detail = (stuck ? std::string("distance within the ambiguity band of the margin")
+                            : "bisection depth limit " + std::to_string(opt_.max_bisection_depth) + " reached") +
+                     " on [" + fmt(ta, 9) + ", " + fmt(tb, 9) + "] s: distance " + fmt(d, 9) +
                      " m, motion bound " + fmt(mu, 9) + " m, margin " + fmt(spec.margin) + " m";
           if (undecided_.size() < 1000) undecided_.push_back(u);
         }

@@ -147,11 +147,11 @@ void appendBalanceViolations(const std::vector<BalanceSample>& samples,
     v.b = "support polygon";
     v.amount = excess[s.worst];
     v.p_WA = Eigen::Vector3d(p.x(), p.y(), 0.0);
-    v.detail = (zmp ? std::string("ZMP (") : std::string("CoM ground projection (")) +
-               num(p.x()) + ", " + num(p.y()) + ") m at t = " + num(w.t) + " s has margin " +
-               num(margin) + " m in the " + toString(support[s.worst]) +
-               " support polygon (required " + num(required) + " m); from t = " +
-               num(samples[s.first].t) + " to " + num(samples[s.last].t) + " s";
+    v.detail = (zmp ? std::string("ZMP (") : std::string("CoM ground projection (")) + num(p.x()) +
+               ", " + num(p.y()) + ") m at t = " + num(w.t) + " s has margin " + num(margin) +
+               " m in the " + toString(support[s.worst]) + " support polygon (required " +
+               num(required) + " m); from t = " + num(samples[s.first].t) + " to " +
+               num(samples[s.last].t) + " s";
     report.violations.push_back(std::move(v));
   }
 }
@@ -218,8 +218,8 @@ double polygonMargin(const Eigen::Vector2d& p, const std::vector<Eigen::Vector2d
   return inside ? line : -outside;
 }
 
-BalanceState balanceAt(const Plan& plan, const RobotModel& model, const PlanModelMap& map,
-                       double t, double h) {
+BalanceState balanceAt(const Plan& plan, const RobotModel& model, const PlanModelMap& map, double t,
+                       double h) {
   std::vector<Eigen::Isometry3d> X_WL;
   return balanceImpl(plan, model, map, t, h, X_WL);
 }
@@ -257,13 +257,14 @@ void checkBalance(const Plan& plan, const RobotModel& model, const RobotProfile&
   report.min_com_margin = min_com;
   report.min_zmp_margin = min_zmp;
   appendBalanceViolations(out, support, false, options.balance_margin_m, report);
-  if (options.check_zmp) appendBalanceViolations(out, support, true, options.balance_margin_m, report);
+  if (options.check_zmp)
+    appendBalanceViolations(out, support, true, options.balance_margin_m, report);
   report.balance.insert(report.balance.end(), out.begin(), out.end());
   report.sampled.push_back(
       "balance: CoM ground projection" +
       std::string(options.check_zmp ? " and multibody ZMP" : " (ZMP computed, not checked)") +
-      " at " + std::to_string(samples.size()) +
-      " samples inside the support polygon with margin " + num(options.balance_margin_m) +
+      " at " + std::to_string(samples.size()) + " samples inside the support polygon with margin " +
+      num(options.balance_margin_m) +
       " m (accelerations by central differences of FK, h = " + num(h) + " s)");
 }
 

@@ -54,8 +54,7 @@ PlanModelMap mapPlanToModel(const Plan& plan, const RobotModel& model,
     const int qi = model.joints()[static_cast<std::size_t>(*j)].q_index;
     if (qi < 0)
       throw std::invalid_argument("mapPlanToModel(): plan joint " + std::to_string(i) + " '" +
-                                  names[i] + "' is a fixed joint of model '" + model.name() +
-                                  "'");
+                                  names[i] + "' is a fixed joint of model '" + model.name() + "'");
     map.q_of_plan_joint.push_back(qi);
     map.plan_joint_of_q[static_cast<std::size_t>(qi)] = static_cast<int>(i);
   }

@@ -93,7 +93,7 @@ double polygonMargin(const Eigen::Vector2d& p, const std::vector<Eigen::Vector2d
 
 /** Centre of mass and multibody ZMP at one instant. */
 struct BalanceState {
-  Eigen::Vector3d p_WCm = Eigen::Vector3d::Zero();  ///< whole-body CoM in W, m
+  Eigen::Vector3d p_WCm = Eigen::Vector3d::Zero();   ///< whole-body CoM in W, m
   Eigen::Vector2d zmp_xy = Eigen::Vector2d::Zero();  ///< ZMP on the floor z = 0, W x–y, m
   /** sum m_i (z̈_i + g): the vertical ground reaction, N; the ZMP is defined only when > 0
    *  (otherwise zmp_xy is NaN). */
@@ -106,8 +106,8 @@ struct BalanceState {
  *  velocities). When [t − h, t + h] leaves the plan's time span the stencil is moved inside it
  *  (one-sided at the ends); h is halved to fit plans shorter than 2h.
  *  @throws std::invalid_argument when h is not finite and positive. */
-BalanceState balanceAt(const Plan& plan, const RobotModel& model, const PlanModelMap& map,
-                       double t, double h);
+BalanceState balanceAt(const Plan& plan, const RobotModel& model, const PlanModelMap& map, double t,
+                       double h);
 
 /** CoM ground projection and multibody ZMP (from link masses, inertias and the plan's
  *  accelerations, by finite differences of FK over ±h around each sample, h = min(1e-3 s,
@@ -117,7 +117,8 @@ BalanceState balanceAt(const Plan& plan, const RobotModel& model, const PlanMode
  *  of samples with margin < balance_margin_m, `amount` = balance_margin_m − worst margin (m).
  *  The ZMP is always computed and reported; it makes violations only when options.check_zmp. */
 void checkBalance(const Plan& plan, const RobotModel& model, const RobotProfile& profile,
-                  const PlanModelMap& map, const VerifyOptions& options, VerificationReport& report);
+                  const PlanModelMap& map, const VerifyOptions& options,
+                  VerificationReport& report);
 
 /** Every stance sole stays flat on the floor (height |z| of the sole frame origin, tilt = angle
  *  between the sole z axis and world z) and does not slide (x–y drift of the sole origin and of

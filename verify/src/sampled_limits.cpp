@@ -105,12 +105,14 @@ void checkJointLimits(const Plan& plan, const RobotModel& model, const PlanModel
                       "the velocity limit " + num(lim.velocity), report);
     }
   }
-  report.sampled.push_back(
-      "joint limits: position of " + std::to_string(position_joints) + " joints and velocity of " +
-      std::to_string(velocity_joints) + " joints (those with a velocity limit) at " +
-      std::to_string(samples.size()) + " samples and at the knots and exact extrema of their "
-      "polynomial pieces (" + std::to_string(position_extrema) + " position, " +
-      std::to_string(velocity_extrema) + " velocity candidates)");
+  report.sampled.push_back("joint limits: position of " + std::to_string(position_joints) +
+                           " joints and velocity of " + std::to_string(velocity_joints) +
+                           " joints (those with a velocity limit) at " +
+                           std::to_string(samples.size()) +
+                           " samples and at the knots and exact extrema of their "
+                           "polynomial pieces (" +
+                           std::to_string(position_extrema) + " position, " +
+                           std::to_string(velocity_extrema) + " velocity candidates)");
 }
 
 }  // namespace clearstep::detail

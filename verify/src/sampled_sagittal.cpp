@@ -16,9 +16,9 @@ constexpr std::size_t kMaxMissTimes = 100;
 
 /** One leg part of the 2D check. */
 struct Part {
-  std::string name;                ///< "right thigh", ...
-  int frame_link = -1;             ///< link whose frame the outline is given in
-  int link = -1;                   ///< link the 3D oracle is asked about
+  std::string name;     ///< "right thigh", ...
+  int frame_link = -1;  ///< link whose frame the outline is given in
+  int link = -1;        ///< link the 3D oracle is asked about
   const std::vector<Point2>* outline = nullptr;
 };
 
@@ -58,7 +58,8 @@ void crossValidateSagittal(const Plan& plan, const RobotModel& model, const Robo
   if (!proximity3d)
     throw std::invalid_argument("crossValidateSagittal(): no 3D proximity oracle given");
   std::vector<Rect2> rects;
-  for (const SceneBox& box : scene.obstacles) rects.push_back(sagittalRect(box, options.obstacle_margin_m));
+  for (const SceneBox& box : scene.obstacles)
+    rects.push_back(sagittalRect(box, options.obstacle_margin_m));
 
   std::vector<Part> parts;
   for (const LegProfile* leg : {&profile.right_leg, &profile.left_leg}) {

@@ -27,9 +27,7 @@ std::vector<Eigen::Isometry3d> posesAt(const Plan& plan, const RobotModel& model
 }
 
 /** Angle between the z axis of R and world z, rad (atan2 form: accurate near 0). */
-double tiltOf(const Eigen::Matrix3d& R) {
-  return std::atan2(R.col(2).head<2>().norm(), R(2, 2));
-}
+double tiltOf(const Eigen::Matrix3d& R) { return std::atan2(R.col(2).head<2>().norm(), R(2, 2)); }
 
 /** What one stance quantity measures, for messages. */
 struct Quantity {
@@ -107,9 +105,9 @@ void checkStance(const Plan& plan, const RobotModel& model, const RobotProfile& 
                         " " + num(v[s.worst]) + " " + qty.unit + " at t = " + num(viol.t) +
                         " s exceeds the tolerance " + num(qty.tolerance) + " " + qty.unit +
                         (qn == 2 ? " (x-y drift from its pose at t = " + num(tb) + " s)" : "") +
-                        " in support interval " + std::to_string(k) + " (" +
-                        toString(iv.support) + ", '" + iv.phase + "'); from t = " +
-                        num(times[s.first]) + " to " + num(times[s.last]) + " s";
+                        " in support interval " + std::to_string(k) + " (" + toString(iv.support) +
+                        ", '" + iv.phase + "'); from t = " + num(times[s.first]) + " to " +
+                        num(times[s.last]) + " s";
           report.violations.push_back(std::move(viol));
         }
       }
@@ -125,15 +123,15 @@ void checkKinematics(const Plan& plan, const RobotModel& model, const PlanModelM
   std::size_t checked = 0;
   for (std::size_t k = 0; k < plan.targets.size(); ++k) {
     const FrameTrack& track = plan.targets[k];
-    const std::string which = "checkKinematics(): track " + std::to_string(k) + " (link '" +
-                              track.link + "')";
+    const std::string which =
+        "checkKinematics(): track " + std::to_string(k) + " (link '" + track.link + "')";
     const std::optional<int> link = model.findLink(track.link);
     if (!link)
       throw std::invalid_argument(which + " names a link that model '" + model.name() +
                                   "' does not have");
     if (track.t.size() != track.X_WF.size())
-      throw std::invalid_argument(which + " has " + std::to_string(track.t.size()) +
-                                  " times but " + std::to_string(track.X_WF.size()) + " poses");
+      throw std::invalid_argument(which + " has " + std::to_string(track.t.size()) + " times but " +
+                                  std::to_string(track.X_WF.size()) + " poses");
     if (!track.X_LF.matrix().allFinite())
       throw std::invalid_argument(which + ": the tracked frame X_LF is not finite");
     const std::size_t n = track.t.size();

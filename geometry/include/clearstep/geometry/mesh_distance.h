@@ -28,17 +28,16 @@ Eigen::Vector3d closestPointOnTriangle(const Eigen::Vector3d& p, const Triangle3
 
 /** Closest points between two closed segments [p0, p1] and [q0, q1]. */
 struct SegmentClosestPoints {
-  double distance = 0;                              ///< |p - q|, m
-  Eigen::Vector3d p = Eigen::Vector3d::Zero();      ///< on [p0, p1], m
-  Eigen::Vector3d q = Eigen::Vector3d::Zero();      ///< on [q0, q1], m
-  double s = 0;  ///< p = p0 + s (p1 - p0), s in [0, 1]
-  double t = 0;  ///< q = q0 + t (q1 - q0), t in [0, 1]
+  double distance = 0;                          ///< |p - q|, m
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();  ///< on [p0, p1], m
+  Eigen::Vector3d q = Eigen::Vector3d::Zero();  ///< on [q0, q1], m
+  double s = 0;                                 ///< p = p0 + s (p1 - p0), s in [0, 1]
+  double t = 0;                                 ///< q = q0 + t (q1 - q0), t in [0, 1]
 };
 
 /** Closest points between two segments; handles parallel and zero-length segments. */
 SegmentClosestPoints closestPointsOnSegments(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1,
-                                             const Eigen::Vector3d& q0,
-                                             const Eigen::Vector3d& q1);
+                                             const Eigen::Vector3d& q0, const Eigen::Vector3d& q1);
 
 /** True when the closed triangles share at least one point (touching counts), including the
  *  coplanar case. When `point` is given and the result is true, it receives a common point. */
@@ -46,10 +45,11 @@ bool trianglesIntersect(const Triangle3& a, const Triangle3& b, Eigen::Vector3d*
 
 /** Result of a triangle–triangle distance query. */
 struct TriangleDistance {
-  double distance = 0;                           ///< m, >= 0; 0 when they intersect
-  Eigen::Vector3d p_A = Eigen::Vector3d::Zero(); ///< witness point on triangle A, m
-  Eigen::Vector3d p_B = Eigen::Vector3d::Zero(); ///< witness point on triangle B, m; |p_B - p_A| = distance
-  bool intersecting = false;                     ///< the triangles share a point
+  double distance = 0;                            ///< m, >= 0; 0 when they intersect
+  Eigen::Vector3d p_A = Eigen::Vector3d::Zero();  ///< witness point on triangle A, m
+  Eigen::Vector3d p_B =
+      Eigen::Vector3d::Zero();  ///< witness point on triangle B, m; |p_B - p_A| = distance
+  bool intersecting = false;    ///< the triangles share a point
 };
 
 /** Exact distance between two closed triangles: 0 (with a common point as both witnesses) when
@@ -59,12 +59,12 @@ TriangleDistance triangleDistance(const Triangle3& a, const Triangle3& b);
 
 /** Result of a mesh–mesh distance query; points are in the common frame W. */
 struct MeshDistance {
-  double distance = 0;                            ///< m, >= 0; 0 when some triangles intersect
-  Eigen::Vector3d p_WA = Eigen::Vector3d::Zero(); ///< witness point on mesh A's surface, in W, m
-  Eigen::Vector3d p_WB = Eigen::Vector3d::Zero(); ///< witness point on mesh B's surface, in W, m
-  int triangle_a = -1;                            ///< index of the triangle of A holding p_WA
-  int triangle_b = -1;                            ///< index of the triangle of B holding p_WB
-  bool intersecting = false;                      ///< some triangle pair intersects
+  double distance = 0;                             ///< m, >= 0; 0 when some triangles intersect
+  Eigen::Vector3d p_WA = Eigen::Vector3d::Zero();  ///< witness point on mesh A's surface, in W, m
+  Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();  ///< witness point on mesh B's surface, in W, m
+  int triangle_a = -1;                             ///< index of the triangle of A holding p_WA
+  int triangle_b = -1;                             ///< index of the triangle of B holding p_WB
+  bool intersecting = false;                       ///< some triangle pair intersects
 };
 
 /** Minimum distance between the surfaces of mesh A posed at X_WA and mesh B posed at X_WB, by
@@ -76,4 +76,4 @@ struct MeshDistance {
 MeshDistance meshDistance(const TriangleMesh& a, const Eigen::Isometry3d& X_WA,
                           const TriangleMesh& b, const Eigen::Isometry3d& X_WB);
 
-} // namespace clearstep
+}  // namespace clearstep

@@ -43,8 +43,11 @@ Eigen::AlignedBox3d collisionBoundingBox(const RobotModel& model,
 /** Links below the first joint of each leg (both legs), for mass shares. */
 std::vector<int> legLinks(const RobotModel& model, const RobotProfile& profile);
 
-/** The base pose of the standing posture: waist at the profile's waist height above the origin. */
-Eigen::Isometry3d standingBasePose(const RobotProfile& profile);
+/** The base pose of the standing posture: the waist above the origin at the height that puts
+ *  the soles (the mean of both sole frames) on the floor z = 0. The profile's
+ *  standing_waist_height is the stated value (HRP-2: 0.648702 m, rounded to the micrometre);
+ *  this computes it from the kinematics. */
+Eigen::Isometry3d standingBasePose(const RobotModel& model, const RobotProfile& profile);
 
 ModelSummary summarize(const RobotModel& model, const RobotProfile* profile = nullptr);
 

@@ -23,10 +23,10 @@ inline constexpr double kMaxObstacleSize = 10.0;
 /** A box on the floor: near face at x_o (chosen by the planner), far face at x_o + depth,
  *  centred laterally on the robot's path. Plain aggregate; check it with validateObstacle(). */
 struct Obstacle {
-  double depth = 0;   ///< w: extent along x, m
-  double height = 0;  ///< h: top face z above the floor, m
-  double width = 1.0; ///< b: extent along y, m (default 1.0 m, wider than the robot, so it
-                      ///< has to be stepped over)
+  double depth = 0;    ///< w: extent along x, m
+  double height = 0;   ///< h: top face z above the floor, m
+  double width = 1.0;  ///< b: extent along y, m (default 1.0 m, wider than the robot, so it
+                       ///< has to be stepped over)
 };
 
 /** @throws std::invalid_argument ("validateObstacle(): depth -0.1 m must be > 0", ...) when a

@@ -43,21 +43,21 @@ struct SupportInterval {
 
 /** One waypoint of the motion. */
 struct PlanWaypoint {
-  double t = 0;                                                ///< s
-  Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();              ///< base origin in W, m
-  Eigen::Quaterniond R_WB = Eigen::Quaterniond::Identity();    ///< base orientation (unit)
-  Eigen::Vector3d v_WB = Eigen::Vector3d::Zero();              ///< base origin velocity in W, m/s
+  double t = 0;                                              ///< s
+  Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();            ///< base origin in W, m
+  Eigen::Quaterniond R_WB = Eigen::Quaterniond::Identity();  ///< base orientation (unit)
+  Eigen::Vector3d v_WB = Eigen::Vector3d::Zero();            ///< base origin velocity in W, m/s
   Eigen::VectorXd q;     ///< joint positions, rad, in Plan::jointNames() order
   Eigen::VectorXd qdot;  ///< joint velocities, rad/s, same order
 };
 
 /** The state of the plan at one instant. */
 struct PlanState {
-  double t = 0;                                             ///< s
-  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();   ///< base pose
-  Eigen::Vector3d v_WB = Eigen::Vector3d::Zero();           ///< base origin velocity in W, m/s
-  Eigen::Vector3d w_WB = Eigen::Vector3d::Zero();           ///< base angular velocity in W, rad/s
-  Eigen::VectorXd q, qdot;                                  ///< rad, rad/s, plan joint order
+  double t = 0;                                            ///< s
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();  ///< base pose
+  Eigen::Vector3d v_WB = Eigen::Vector3d::Zero();          ///< base origin velocity in W, m/s
+  Eigen::Vector3d w_WB = Eigen::Vector3d::Zero();          ///< base angular velocity in W, rad/s
+  Eigen::VectorXd q, qdot;                                 ///< rad, rad/s, plan joint order
   Support support = Support::Double;
   std::string phase;
 };
@@ -65,11 +65,11 @@ struct PlanState {
 /** Parameters of the step-over method that produced a plan (all m / rad, sagittal plane x–z,
  *  x = 0 the initial ankle x; angles positive toe-down). Absent for imported plans. */
 struct StepOverParameters {
-  double step_length = 0;          ///< s_l, m
-  double obstacle_distance = 0;    ///< x_o: the obstacle's near face, m
-  double alpha2 = 0, alpha3 = 0;   ///< sole angles at f2 and f3, rad
-  std::vector<Eigen::Vector3d> front_foot;  ///< f1..f4 of Phase 1 as (x, z, alpha)
-  std::vector<Eigen::Vector3d> rear_foot;   ///< f1..f4 of Phase 3 as (x, z, alpha)
+  double step_length = 0;                     ///< s_l, m
+  double obstacle_distance = 0;               ///< x_o: the obstacle's near face, m
+  double alpha2 = 0, alpha3 = 0;              ///< sole angles at f2 and f3, rad
+  std::vector<Eigen::Vector3d> front_foot;    ///< f1..f4 of Phase 1 as (x, z, alpha)
+  std::vector<Eigen::Vector3d> rear_foot;     ///< f1..f4 of Phase 3 as (x, z, alpha)
   std::vector<Eigen::Vector3d> waist_phase1;  ///< p1..p4 (x, y, z), m
   std::vector<Eigen::Vector3d> waist_phase3;  ///< p'1..p'4 (x, y, z), m
   std::optional<Eigen::Vector3d> p0;          ///< the raised mid-Phase-2 waist point, if used
@@ -86,10 +86,10 @@ struct PlanAttempt {
 /** Poses the planner meant a link to have, sampled over time (for the verifier's kinematic
  *  consistency check: FK of the plan's joints must reproduce them). */
 struct FrameTrack {
-  std::string link;                    ///< link name in the robot model
+  std::string link;                                        ///< link name in the robot model
   Eigen::Isometry3d X_LF = Eigen::Isometry3d::Identity();  ///< tracked frame F in the link
-  std::vector<double> t;               ///< s
-  std::vector<Eigen::Isometry3d> X_WF; ///< planned pose of F at each t
+  std::vector<double> t;                                   ///< s
+  std::vector<Eigen::Isometry3d> X_WF;                     ///< planned pose of F at each t
 };
 
 /** A time-parametrised motion of a robot, immutable after construction. */
@@ -121,7 +121,9 @@ class Plan {
   /** Joint i's position as a piecewise cubic (knots = waypoint times). */
   const PiecewisePolynomial& joint(std::size_t i) const { return joints_.at(i); }
   /** Base position coordinate c (0 = x, 1 = y, 2 = z) as a piecewise cubic. */
-  const PiecewisePolynomial& basePosition(int c) const { return base_.at(static_cast<std::size_t>(c)); }
+  const PiecewisePolynomial& basePosition(int c) const {
+    return base_.at(static_cast<std::size_t>(c));
+  }
 
   /** Upper bound of |qdot_i| over [ta, tb] (exact maximum of the quadratic pieces). */
   double maxJointSpeed(std::size_t i, double ta, double tb) const;
@@ -131,8 +133,8 @@ class Plan {
   double maxBaseAngularSpeed(double ta, double tb) const;
 
   // Metadata, carried through files.
-  std::optional<Obstacle> obstacle;            ///< the obstacle the plan steps over
-  std::optional<double> obstacle_x;            ///< x of the obstacle's near face, m
+  std::optional<Obstacle> obstacle;  ///< the obstacle the plan steps over
+  std::optional<double> obstacle_x;  ///< x of the obstacle's near face, m
   std::optional<StepOverParameters> parameters;
   std::vector<PlanAttempt> log;
   std::vector<FrameTrack> targets;  ///< planned foot / waist poses (empty for imported plans)

@@ -107,8 +107,7 @@ struct InteriorPoints {
  *  points of method.md step 6, used for the leg IK that gives alpha2_min and alpha3_max. Never
  *  clamped. @throws std::invalid_argument when x_o is not finite, the obstacle or the foot
  *  geometry is invalid. */
-InteriorPoints startInteriorPoints(double x_o, const Obstacle& obstacle,
-                                   const FootGeometry& foot);
+InteriorPoints startInteriorPoints(double x_o, const Obstacle& obstacle, const FootGeometry& foot);
 
 /** The final interior points of method.md step 8 (the paper's f2, f3 formulas):
  *  x2 = x_o - l1 cos(phi1 + alpha2) - delta_x,    z2 = h + l1 sin(phi1 + alpha2) + delta_z,

@@ -80,8 +80,8 @@ struct P0WaistOptions {
  *  @throws std::invalid_argument when a point, t_start or duration is not finite, duration <= 0
  *  or p0_time_fraction is not in (0, 1); std::runtime_error when a fit fails. */
 WaistTrajectory makeP0WaistTrajectory(const Eigen::Vector3d& p_start, const Eigen::Vector3d& p0,
-                                      const Eigen::Vector3d& p_end, double t_start,
-                                      double duration, const P0WaistOptions& options = {});
+                                      const Eigen::Vector3d& p_end, double t_start, double duration,
+                                      const P0WaistOptions& options = {});
 
 /** The middle of the segment p4 p'1 raised by `raise` in z: the starting p0 of method.md step
  *  13 is raise = 0, then raised in steps. @throws std::invalid_argument when an input is not

@@ -1,0 +1,541 @@
+// The step-over planner's motion: evaluation with leg IK, the checks of steps 11, 12 and 14, the
+// swing foot's control points (steps 5-9), the resolved momentum control pass (step 15) and the
+// assembly of the Plan.
+#include "step_over_planner_motion.h"
+
+#include <clearstep/geometry/leg_ik.h>
+
+#include <Eigen/LU>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace clearstep::detail {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+Eigen::Isometry3d translation(const Eigen::Vector3d& p) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = p;
+  return X;
+}
+
+std::string at(double t, int part) {
+  return "t = " + fmt(t, 3) + " s (" + partName(part) + ")";
+}
+
+/** IK of one leg for the ankle pose and waist, with the velocity and the per-instant checks
+ *  (reach, limits, knee bound, speed). */
+Failure solveLegAt(const CheckContext& ctx, const LegData& leg, const Eigen::Vector3d& p_WB,
+                   const Eigen::Vector3d& v_WB, double y, const SagittalPose& pose,
+                   const SagittalPose& vel, double t, int part, LegState& out) {
+  const RobotData& robot = *ctx.robot;
+  const Eigen::Isometry3d X_WB = translation(p_WB);
+  const Eigen::Isometry3d X_WF =
+      footLinkPose(leg, robot.ankle_height, pose.x, y, pose.z, pose.alpha);
+  const Eigen::Isometry3d X_BF = X_WB.inverse() * X_WF;
+  const std::vector<double> q0(out.q.begin(), out.q.end());
+  const LegIkResult ik = solveLeg(*robot.model, leg.chain, X_BF, q0);
+  Failure f;
+  f.t = t;
+  f.part = part;
+  f.where = leg.name + " leg";
+  if (!ik.reachable) {
+    f.kind = FailKind::Ik;
+    f.message = "leg IK: the " + leg.name + " leg cannot reach its foot at " + at(t, part) +
+                " (ankle (" + fmt(pose.x) + ", " + fmt(y) + ", " + fmt(pose.z) + ") m, sole " +
+                fmt(pose.alpha * 180 / kPi, 2) + " deg, waist (" + fmt(p_WB.x()) + ", " +
+                fmt(p_WB.y()) + ", " + fmt(p_WB.z()) + ") m): " + ik.message;
+    return f;
+  }
+  for (std::size_t k = 0; k < 6; ++k) out.q[k] = ik.q[k];
+  if (!ik.within_limits) {
+    f.kind = out.q[kKnee] > leg.upper[kKnee] ? FailKind::KneeUpper : FailKind::Ik;
+    f.message = "leg IK: the " + leg.name + " leg is outside its joint limits at " + at(t, part) +
+                ": " + ik.message;
+    return f;
+  }
+  if (out.q[kKnee] < ctx.min_knee) {
+    f.kind = FailKind::Knee;
+    f.message = "knee bound: the " + leg.name + " knee is flexed " +
+                fmt(out.q[kKnee] * 180 / kPi, 2) + " deg < " + fmt(ctx.min_knee * 180 / kPi, 2) +
+                " deg at " + at(t, part);
+    return f;
+  }
+  legFrames(*robot.model, leg, X_WB, out.q, out.frames);
+  // Foot link origin velocity and angular velocity, from the ankle's polynomial derivatives.
+  const Eigen::Vector3d w_F(0.0, vel.alpha, 0.0);
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(pose.alpha, Eigen::Vector3d::UnitY()).matrix();
+  const Eigen::Vector3d v_F = Eigen::Vector3d(vel.x, 0.0, vel.z) + w_F.cross(R * leg.c_AF);
+  Eigen::Matrix<double, 6, 1> rhs;
+  rhs << v_F - v_WB, w_F;
+  const Eigen::Matrix<double, 6, 1> qdot = out.frames.J.partialPivLu().solve(rhs);
+  for (std::size_t k = 0; k < 6; ++k) {
+    out.qdot[k] = qdot[static_cast<Eigen::Index>(k)];
+    if (!std::isfinite(out.qdot[k])) {
+      f.kind = FailKind::Speed;
+      f.message = "leg velocity: the " + leg.name + " leg Jacobian is singular at " + at(t, part);
+      return f;
+    }
+    if (leg.speed[k] > 0 && std::abs(out.qdot[k]) > leg.speed[k]) {
+      const Joint& j =
+          robot.model->joints()[static_cast<std::size_t>(leg.chain.joints[k])];
+      f.kind = FailKind::Speed;
+      f.message = "joint speed: '" + j.name + "' moves at " + fmt(out.qdot[k], 3) +
+                  " rad/s, beyond its limit " + fmt(leg.speed[k], 3) + " rad/s at " + at(t, part);
+      return f;
+    }
+  }
+  poseLeg(*robot.profile, out.frames, out.posed);
+  return {};
+}
+
+double speedRatio(const LegData& leg, const LegState& s) {
+  double r = 0;
+  for (std::size_t k = 0; k < 6; ++k)
+    if (leg.speed[k] > 0) r = std::max(r, std::abs(s.qdot[k]) / leg.speed[k]);
+  return r;
+}
+
+/** The sole angle at which the ankle pitch of `leg` equals `target` (rad) with the ankle at
+ *  (x, y, z) and the waist at p: Newton on alpha (the ankle pitch moves about one for one with
+ *  the sole angle when the ankle point is fixed). */
+bool soleAngleForAnkle(const CheckContext& ctx, const LegData& leg, const Eigen::Vector3d& p,
+                       double x, double y, double z, double target, double alpha0, double& alpha,
+                       std::string& message) {
+  const RobotData& robot = *ctx.robot;
+  const Eigen::Isometry3d X_BW = translation(-p);
+  std::vector<double> q0(6, 0.0);
+  auto ankle = [&](double a, bool& ok) {
+    const LegIkResult ik = solveLeg(*robot.model, leg.chain,
+                                    X_BW * footLinkPose(leg, robot.ankle_height, x, y, z, a), q0);
+    ok = ik.reachable;
+    if (!ok) message = ik.message;
+    return ok ? ik.q[kAnklePitch] : 0.0;
+  };
+  bool ok = true;
+  alpha = alpha0;
+  double f = ankle(alpha, ok) - target;
+  if (!ok) return false;
+  const double h = 1e-5;
+  double slope = (ankle(alpha + h, ok) - target - f) / h;
+  if (!ok) return false;
+  for (int i = 0; i < 50 && std::abs(f) > 1e-11; ++i) {
+    if (!(std::abs(slope) > 1e-6)) {
+      message = "the ankle pitch does not change with the sole angle (slope " + fmt(slope, 9) + ")";
+      return false;
+    }
+    const double next = alpha - f / slope;
+    if (!std::isfinite(next) || std::abs(next) > kPi) {
+      message = "no sole angle within +-180 deg puts the ankle pitch at " +
+                fmt(target * 180 / kPi, 2) + " deg";
+      return false;
+    }
+    const double fn = ankle(next, ok) - target;
+    if (!ok) return false;
+    if (next != alpha) slope = (fn - f) / (next - alpha);
+    alpha = next;
+    f = fn;
+  }
+  if (std::abs(f) > 1e-9) {
+    message = "the sole angle for ankle pitch " + fmt(target * 180 / kPi, 2) +
+              " deg did not converge (residual " + fmt(f, 12) + " rad)";
+    return false;
+  }
+  return true;
+}
+
+bool monotoneX(const FootTrajectory& f) {
+  return f.x.derivative().extrema(f.startTime(), f.endTime()).min >= -1e-9;
+}
+
+}  // namespace
+
+const char* partName(int part) {
+  static const char* const names[kParts] = {"approach", "phase1", "phase2", "phase3", "settle"};
+  return part >= 0 && part < kParts ? names[part] : "?";
+}
+
+int Motion::partAt(double t) const {
+  if (t < times.phase1_start) return kApproach;
+  if (t < times.phase2_start) return kPhase1;
+  if (t < times.phase3_start) return kPhase2;
+  if (t < times.settle_start) return kPhase3;
+  return kSettle;
+}
+
+PhaseTimes phaseTimes(const PhaseDurations& d) {
+  PhaseTimes t;
+  t.approach_start = 0;
+  t.phase1_start = d.approach;
+  t.phase2_start = t.phase1_start + d.phase1;
+  t.phase3_start = t.phase2_start + d.phase2;
+  t.settle_start = t.phase3_start + d.phase3;
+  t.end = t.settle_start + d.settle;
+  return t;
+}
+
+std::vector<double> timeGrid(const PhaseTimes& times, double period) {
+  const double starts[kParts + 1] = {times.approach_start, times.phase1_start, times.phase2_start,
+                                     times.phase3_start,   times.settle_start, times.end};
+  std::vector<double> grid;
+  for (int p = 0; p < kParts; ++p) {
+    const double d = starts[p + 1] - starts[p];
+    const int n = std::max(1, static_cast<int>(std::ceil(d / period - 1e-9)));
+    for (int j = 0; j < n; ++j) grid.push_back(starts[p] + d * j / n);
+  }
+  grid.push_back(times.end);
+  return grid;
+}
+
+Failure evaluateSample(const CheckContext& ctx, const Motion& m, double t, Sample& out) {
+  out.t = t;
+  out.part = m.partAt(t);
+  const WaistTrajectory& w = m.waist[static_cast<std::size_t>(out.part)];
+  out.p_WB = w.at(t);
+  out.v_WB = w.at(t, 1);
+  out.front_pose = m.front.at(t);
+  out.rear_pose = m.rear.at(t);
+  if (Failure f = solveLegAt(ctx, *m.front_leg, out.p_WB, out.v_WB, m.front_y, out.front_pose,
+                             m.front.at(t, 1), t, out.part, out.front))
+    return f;
+  if (Failure f = solveLegAt(ctx, *m.rear_leg, out.p_WB, out.v_WB, m.rear_y, out.rear_pose,
+                             m.rear.at(t, 1), t, out.part, out.rear))
+    return f;
+  const StepOverOptions& o = *ctx.options;
+  for (const auto& [leg, state] :
+       {std::pair<const LegData*, const LegState*>{m.front_leg, &out.front},
+        std::pair<const LegData*, const LegState*>{m.rear_leg, &out.rear}}) {
+    const std::string part = legHitsRect(state->posed, ctx.rect, o.close_shank_gap);
+    if (!part.empty()) {
+      Failure f;
+      f.kind = FailKind::Collision;
+      f.t = t;
+      f.part = out.part;
+      f.where = leg->name + " " + part;
+      f.message = "sagittal collision: " + f.where + " meets the obstacle (grown by " +
+                  fmt(o.sagittal_clearance) + " m) at " + at(t, out.part);
+      return f;
+    }
+    const double low = footLowestZ(state->posed);
+    if (low < -o.floor_tolerance) {
+      Failure f;
+      f.kind = FailKind::Floor;
+      f.t = t;
+      f.part = out.part;
+      f.where = leg->name + " foot";
+      f.message = "floor: the " + leg->name + " foot dips " + fmt(-low * 1000, 2) +
+                  " mm below the floor at " + at(t, out.part);
+      return f;
+    }
+  }
+  return {};
+}
+
+Failure phase2EndCheck(const CheckContext& ctx, const Motion& m, const Eigen::Vector3d& p,
+                       double s_l, const char* label, double t, int part) {
+  const double h_f = ctx.robot->ankle_height;
+  LegState s;
+  const SagittalPose rest{};
+  for (const auto& [leg, x, y] : {std::tuple<const LegData*, double, double>{m.rear_leg, 0.0,
+                                                                             m.rear_y},
+                                  std::tuple<const LegData*, double, double>{m.front_leg, s_l,
+                                                                             m.front_y}}) {
+    const SagittalPose pose{x, h_f, 0.0};
+    if (Failure f = solveLegAt(ctx, *leg, p, Eigen::Vector3d::Zero(), y, pose, rest, t, part, s)) {
+      f.message = std::string("step 11: with the waist at ") + label + " = (" + fmt(p.x()) + ", " +
+                  fmt(p.y()) + ", " + fmt(p.z()) + ") m: " + f.message;
+      return f;
+    }
+  }
+  return {};
+}
+
+Failure checkMotion(const CheckContext& ctx, const Motion& motion, const std::vector<double>& times,
+                    std::size_t from, const std::vector<double>& control_times,
+                    std::vector<Sample>& samples) {
+  samples.resize(times.size());
+  for (std::size_t i = from; i < times.size(); ++i) {
+    if (i > 0) {  // warm start for a numeric IK
+      samples[i].front.q = samples[i - 1].front.q;
+      samples[i].rear.q = samples[i - 1].rear.q;
+    }
+    if (Failure f = evaluateSample(ctx, motion, times[i], samples[i])) return f;
+  }
+  Sample extra;
+  for (double t : control_times) {
+    if (from < times.size() && t < times[from]) continue;
+    extra.front.q = samples[from].front.q;
+    extra.rear.q = samples[from].rear.q;
+    if (Failure f = evaluateSample(ctx, motion, t, extra)) {
+      f.message = "at a control point: " + f.message;
+      return f;
+    }
+  }
+  return {};
+}
+
+SwingPlan planSwing(const CheckContext& ctx, const Obstacle& obstacle, const SwingInputs& in) {
+  const StepOverOptions& o = *ctx.options;
+  const RobotData& robot = *ctx.robot;
+  const FootGeometry foot{robot.toe, robot.heel, robot.ankle_height};
+  const LegData& leg = *in.leg;
+  SwingPlan out;
+  const SagittalPose f1 = liftOffPoint(foot), f4 = touchDownPoint(in.s_l, foot);
+  InteriorPoints ip = startInteriorPoints(in.x_o, obstacle, foot);
+  double alpha2 = 0, alpha3 = 0;
+  const double target2 = leg.lower[kAnklePitch] + o.ankle_limit_margin;
+  const double target3 = leg.upper[kAnklePitch] - o.ankle_limit_margin;
+  bool converged = false;
+  for (int it = 1; it <= o.max_sole_angle_iterations; ++it) {
+    out.iterations = it;
+    const std::array<Eigen::Vector2d, 4> poly = {
+        Eigen::Vector2d(f1.x, f1.z), Eigen::Vector2d(ip.f2.x, ip.f2.z),
+        Eigen::Vector2d(ip.f3.x, ip.f3.z), Eigen::Vector2d(f4.x, f4.z)};
+    const std::array<Eigen::Vector3d, 4> p = equalRatioWaistPoints(in.waist_start, in.waist_end, poly);
+    std::string why;
+    if (!soleAngleForAnkle(ctx, leg, p[1], ip.f2.x, in.foot_y, ip.f2.z, target2, ip.f2.alpha,
+                           out.alpha2_limit, why)) {
+      out.message = "step 7: at f2 = (" + fmt(ip.f2.x) + ", " + fmt(ip.f2.z) +
+                    ") m with the waist at x = " + fmt(p[1].x()) + " m: " + why;
+      return out;
+    }
+    if (!soleAngleForAnkle(ctx, leg, p[2], ip.f3.x, in.foot_y, ip.f3.z, target3, ip.f3.alpha,
+                           out.alpha3_limit, why)) {
+      out.message = "step 7: at f3 = (" + fmt(ip.f3.x) + ", " + fmt(ip.f3.z) +
+                    ") m with the waist at x = " + fmt(p[2].x()) + " m: " + why;
+      return out;
+    }
+    const double a2 = out.alpha2_limit <= 0 ? in.r_h * out.alpha2_limit : out.alpha2_limit;
+    const double a3 = out.alpha3_limit >= 0 ? in.r_h * out.alpha3_limit : out.alpha3_limit;
+    if (!(std::abs(a2) < 0.5 * kPi) || !(std::abs(a3) < 0.5 * kPi)) {
+      out.message = "step 7: sole angles alpha2 = " + fmt(a2 * 180 / kPi, 2) +
+                    " deg, alpha3 = " + fmt(a3 * 180 / kPi, 2) +
+                    " deg: the foot would be turned beyond vertical";
+      return out;
+    }
+    const double change = std::max(std::abs(a2 - alpha2), std::abs(a3 - alpha3));
+    alpha2 = a2;
+    alpha3 = a3;
+    ip = interiorPoints(in.x_o, in.s_l, obstacle, alpha2, alpha3, foot, o.interior);
+    if (change < o.sole_angle_tolerance) {
+      converged = true;
+      break;
+    }
+  }
+  if (!converged) {
+    out.message = "step 7: the sole angles did not settle to within " +
+                  fmt(o.sole_angle_tolerance * 180 / kPi, 3) + " deg in " +
+                  std::to_string(o.max_sole_angle_iterations) + " iterations";
+    return out;
+  }
+  out.f3_clamped = ip.f3_clamped;
+  out.x3_formula = ip.x3_unclamped;
+  std::array<SagittalPose, 4> cp = {f1, ip.f2, ip.f3, f4};
+  if (!(ip.f2.x < ip.f3.x)) {
+    out.message = "step 8: f2.x = " + fmt(ip.f2.x) + " m is not before f3.x = " + fmt(ip.f3.x) +
+                  " m";
+    return out;
+  }
+  FootTrajectory traj = makeFootTrajectory(cp, in.t_start, in.duration, o.foot);
+  if (!monotoneX(traj)) {
+    // Method.md step 8: move x3 back until x(t) is monotone (bisection on x3 in (x2, x3]).
+    double good = ip.f2.x, bad = ip.f3.x;
+    std::array<SagittalPose, 4> trial = cp;
+    trial[2].x = good + 1e-3 * (bad - good);
+    if (!monotoneX(makeFootTrajectory(trial, in.t_start, in.duration, o.foot))) {
+      out.message = "step 8: the fitted x(t) is not monotone even with f3 moved back to f2";
+      return out;
+    }
+    good = trial[2].x;
+    for (int i = 0; i < 40; ++i) {
+      trial[2].x = 0.5 * (good + bad);
+      (monotoneX(makeFootTrajectory(trial, in.t_start, in.duration, o.foot)) ? good : bad) =
+          trial[2].x;
+    }
+    cp[2].x = good;
+    traj = makeFootTrajectory(cp, in.t_start, in.duration, o.foot);
+    out.f3_moved_back = true;
+  }
+  out.foot = traj;
+  out.waist = makeEqualRatioWaistTrajectory(in.waist_start, in.waist_end, traj);
+  out.ok = true;
+  return out;
+}
+
+BalancePass balancePass(const CheckContext& ctx, const Motion& m,
+                        const std::vector<Sample>& samples, double s_l) {
+  const RobotData& robot = *ctx.robot;
+  const RobotModel& model = *robot.model;
+  const StepOverOptions& o = *ctx.options;
+  UpperBodyBalancer balancer(model, robot.profile->upper_body_joints, o.balance);
+  BalancePass out;
+  const std::size_t n = samples.size();
+  out.q.resize(n);
+  out.com.resize(n);
+
+  // Support polygons and their centres.
+  const double h_f = robot.ankle_height;
+  auto sole = [&](double x, double y) { return solePose(h_f, x, y, h_f, 0.0); };
+  auto centre = [&](double x, double y) {
+    return Eigen::Vector2d(x + 0.5 * (robot.toe - robot.heel), y);
+  };
+  auto hull = [&](std::initializer_list<std::pair<double, double>> feet) {
+    std::vector<Eigen::Vector2d> pts;
+    for (const auto& [x, y] : feet) soleCorners(robot, sole(x, y), pts);
+    return convexHull(pts);
+  };
+  const std::array<std::vector<Eigen::Vector2d>, kParts> polygons = {
+      hull({{0.0, m.rear_y}, {0.0, m.front_y}}), hull({{0.0, m.rear_y}}),
+      hull({{0.0, m.rear_y}, {s_l, m.front_y}}), hull({{s_l, m.front_y}}),
+      hull({{s_l, m.rear_y}, {s_l, m.front_y}})};
+  const Eigen::Vector2d c_rear = centre(0.0, m.rear_y), c_front = centre(s_l, m.front_y);
+  const Eigen::Vector2d c_end = 0.5 * (centre(s_l, m.rear_y) + c_front);
+  auto progress = [](double t0, double t1) {
+    return fitTwoQuartics({0.0, 0.5, 1.0}, {t0, 0.5 * (t0 + t1), t1});
+  };
+  const PiecewisePolynomial s_approach = progress(m.times.approach_start, m.times.phase1_start);
+  const PiecewisePolynomial s_phase2 = progress(m.times.phase2_start, m.times.phase3_start);
+  const PiecewisePolynomial s_settle = progress(m.times.settle_start, m.times.end);
+
+  auto configuration = [&](const Sample& s, Eigen::VectorXd& q) {
+    for (std::size_t k = 0; k < 6; ++k) {
+      q[m.front_leg->chain.q[k]] = s.front.q[k];
+      q[m.rear_leg->chain.q[k]] = s.rear.q[k];
+    }
+  };
+  Eigen::VectorXd q = robot.q_stand;
+  configuration(samples[0], q);
+  Eigen::Vector3d com = balancer.centerOfMass(translation(samples[0].p_WB), q);
+  const Eigen::Vector2d c_start = com.head<2>();
+  out.min_margin = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < n; ++k) {
+    const Sample& s = samples[k];
+    out.q[k] = q;
+    out.com[k] = com;
+    const double margin =
+        polygonMargin(com.head<2>(), polygons[static_cast<std::size_t>(s.part)]);
+    out.min_margin = std::min(out.min_margin, margin);
+    if (margin < o.balance_margin && !out.failure) {
+      out.failure.kind = FailKind::Balance;
+      out.failure.t = s.t;
+      out.failure.part = s.part;
+      out.failure.where = s.part == kPhase1 ? m.rear_leg->name
+                          : s.part == kPhase3 ? m.front_leg->name
+                                              : "double";
+      out.failure.message = "balance: the CoM ground projection (" + fmt(com.x()) + ", " +
+                            fmt(com.y()) + ") m is " + fmt(margin * 1000, 1) +
+                            " mm inside the support polygon (required " +
+                            fmt(o.balance_margin * 1000, 1) + " mm) at " + at(s.t, s.part);
+    }
+    if (k + 1 == n) break;
+    Eigen::Vector2d target;
+    switch (s.part) {
+      case kApproach:
+        target = c_start + s_approach.value(s.t) * (c_rear - c_start);
+        break;
+      case kPhase1:
+        target = c_rear;
+        break;
+      case kPhase2:
+        target = c_rear + s_phase2.value(s.t) * (c_front - c_rear);
+        break;
+      case kPhase3:
+        target = c_front;
+        break;
+      default:
+        target = c_front + s_settle.value(s.t) * (c_end - c_front);
+        break;
+    }
+    const Sample& next = samples[k + 1];
+    configuration(next, q);
+    const Eigen::Isometry3d X_WB = translation(next.p_WB);
+    balancer.step(X_WB, q, com.head<2>(), target, next.t - s.t, robot.q_stand);
+    com = balancer.centerOfMass(X_WB, q);
+  }
+  return out;
+}
+
+Plan assemblePlan(const CheckContext& ctx, const Motion& m, const std::vector<Sample>& samples,
+                  const BalancePass& b) {
+  const RobotData& robot = *ctx.robot;
+  const RobotModel& model = *robot.model;
+  const std::size_t n = samples.size();
+  std::vector<std::string> names;
+  for (int i = 0; i < model.nq(); ++i)
+    names.push_back(model.joints()[static_cast<std::size_t>(model.jointOfQ(i))].name);
+  std::vector<bool> is_leg(static_cast<std::size_t>(model.nq()), false);
+  for (const LegData* leg : {m.front_leg, m.rear_leg})
+    for (int qi : leg->chain.q) is_leg[static_cast<std::size_t>(qi)] = true;
+
+  std::vector<PlanWaypoint> waypoints(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    PlanWaypoint& w = waypoints[k];
+    const Sample& s = samples[k];
+    w.t = s.t;
+    w.p_WB = s.p_WB;
+    w.v_WB = s.v_WB;
+    w.q = b.q[k];
+    w.qdot = Eigen::VectorXd::Zero(model.nq());
+    // Non-leg joints: central differences of the positions (one-sided at the ends).
+    for (int i = 0; i < model.nq(); ++i) {
+      if (is_leg[static_cast<std::size_t>(i)]) continue;
+      double v = 0;
+      if (k == 0) {
+        v = (b.q[1][i] - b.q[0][i]) / (samples[1].t - samples[0].t);
+      } else if (k + 1 == n) {
+        v = (b.q[k][i] - b.q[k - 1][i]) / (samples[k].t - samples[k - 1].t);
+      } else {
+        const double ha = s.t - samples[k - 1].t, hb = samples[k + 1].t - s.t;
+        v = (ha * ha * (b.q[k + 1][i] - b.q[k][i]) + hb * hb * (b.q[k][i] - b.q[k - 1][i])) /
+            (ha * hb * (ha + hb));
+      }
+      w.qdot[i] = v;
+    }
+    for (std::size_t j = 0; j < 6; ++j) {
+      w.qdot[m.front_leg->chain.q[j]] = s.front.qdot[j];
+      w.qdot[m.rear_leg->chain.q[j]] = s.rear.qdot[j];
+    }
+  }
+  const bool right_front = m.front_leg == &robot.right;
+  const Support front_support = right_front ? Support::Right : Support::Left;
+  const Support rear_support = right_front ? Support::Left : Support::Right;
+  const PhaseTimes& T = m.times;
+  std::vector<SupportInterval> support = {
+      {T.approach_start, T.phase1_start, Support::Double, partName(kApproach)},
+      {T.phase1_start, T.phase2_start, rear_support, partName(kPhase1)},
+      {T.phase2_start, T.phase3_start, Support::Double, partName(kPhase2)},
+      {T.phase3_start, T.settle_start, front_support, partName(kPhase3)},
+      {T.settle_start, T.end, Support::Double, partName(kSettle)}};
+  Plan plan(model.name(), std::move(names), std::move(waypoints), std::move(support));
+
+  // Planned frames: both sole frames and the waist at the waypoint times.
+  const double h_f = robot.ankle_height;
+  for (const auto& [leg, y, front] :
+       {std::tuple<const LegData*, double, bool>{m.front_leg, m.front_y, true},
+        std::tuple<const LegData*, double, bool>{m.rear_leg, m.rear_y, false}}) {
+    FrameTrack track;
+    track.link = model.links()[static_cast<std::size_t>(leg->foot_link)].name;
+    track.X_LF = leg->X_FS;
+    for (const Sample& s : samples) {
+      const SagittalPose& p = front ? s.front_pose : s.rear_pose;
+      track.t.push_back(s.t);
+      track.X_WF.push_back(solePose(h_f, p.x, y, p.z, p.alpha));
+    }
+    plan.targets.push_back(std::move(track));
+  }
+  FrameTrack waist;
+  waist.link = model.links()[static_cast<std::size_t>(model.rootLink())].name;
+  for (const Sample& s : samples) {
+    waist.t.push_back(s.t);
+    waist.X_WF.push_back(translation(s.p_WB));
+  }
+  plan.targets.push_back(std::move(waist));
+  return plan;
+}
+
+}  // namespace clearstep::detail

@@ -1,0 +1,286 @@
+// Collision engine and certification: FCL against brute force, hull bounds, exact tie-break,
+// containment, and continuous-time certification on crafted motions (tunnelling, grazing
+// rotation, touching) with closed-form expectations.
+#include "certify.h"
+#include "collision_model.h"
+#include "exact.h"
+
+#include <clearstep/geometry/kinematics.h>
+#include <clearstep/geometry/mesh_distance.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace clearstep {
+namespace {
+
+using detail::BodyGeometry;
+using detail::CollisionModel;
+
+Eigen::Isometry3d randomPose(std::mt19937& rng, double spread) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::AngleAxisd(3.0 * u(rng), Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized())
+                   .toRotationMatrix();
+  X.translation() = spread * Eigen::Vector3d(u(rng), u(rng), u(rng));
+  return X;
+}
+
+/** A lumpy closed mesh: a sphere with radially perturbed vertices (non-convex). */
+TriangleMesh lumpy(double radius, unsigned seed) {
+  TriangleMesh m = makeSphere(radius, 10, 16);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.7, 1.2);
+  for (Eigen::Vector3d& v : m.vertices) v *= u(rng);
+  return m;
+}
+
+/** A one-body "robot": root link (no geometry) -> prismatic x -> slider -> revolute y -> arm
+ *  carrying `mesh` at an offset. */
+RobotModel oneBodyRobot(const TriangleMesh& mesh, const Eigen::Vector3d& arm_offset) {
+  Link root;
+  root.name = "root";
+  root.inertial.mass = 1;
+  Link slider;
+  slider.name = "slider";
+  slider.inertial.mass = 1;
+  Link arm;
+  arm.name = "arm";
+  arm.inertial.mass = 1;
+  LinkGeometry g;
+  g.mesh = std::make_shared<const TriangleMesh>(mesh);
+  g.X_LG.translation() = arm_offset;
+  g.source = "test";
+  g.hash = meshHash(mesh);
+  arm.collision.push_back(g);
+  Joint px;
+  px.name = "px";
+  px.type = JointType::Prismatic;
+  px.parent_link = 0;
+  px.child_link = 1;
+  px.axis_J = Eigen::Vector3d::UnitX();
+  px.limits = {true, -10, 10, 100, 100};
+  Joint ry;
+  ry.name = "ry";
+  ry.type = JointType::Revolute;
+  ry.parent_link = 1;
+  ry.child_link = 2;
+  ry.axis_J = Eigen::Vector3d::UnitY();
+  ry.limits = {true, -10, 10, 100, 100};
+  return RobotModel("one", {root, slider, arm}, {px, ry});
+}
+
+/** A plan moving (px, ry) linearly in time between two states (constant velocity). */
+Plan linearPlan(double t1, Eigen::Vector2d q0, Eigen::Vector2d q1, double base_z = 0) {
+  std::vector<PlanWaypoint> w(2);
+  const Eigen::Vector2d v = (q1 - q0) / t1;
+  for (int k = 0; k < 2; ++k) {
+    w[static_cast<std::size_t>(k)].t = k * t1;
+    w[static_cast<std::size_t>(k)].p_WB = Eigen::Vector3d(0, 0, base_z);
+    w[static_cast<std::size_t>(k)].q = k == 0 ? q0 : q1;
+    w[static_cast<std::size_t>(k)].qdot = v;
+  }
+  return Plan("one", {"px", "ry"}, w, {{0, t1, Support::Double, "test"}});
+}
+
+detail::PlanModelMap identityMap() {
+  detail::PlanModelMap m;
+  m.q_of_plan_joint = {0, 1};
+  m.plan_joint_of_q = {0, 1};
+  return m;
+}
+
+detail::CertificationResult certifyObstacle(const Plan& plan, const RobotModel& model,
+                                            const Scene& scene, double margin, int depth = 30) {
+  const CollisionModel cm = detail::buildCollisionModel(model, scene);
+  VerifyOptions opt;
+  opt.obstacle_margin_m = margin;
+  opt.max_bisection_depth = depth;
+  std::vector<detail::PairSpec> pairs{
+      {CheckKind::Obstacle, 0, 0, margin, {{plan.startTime(), plan.endTime()}}}};
+  return detail::certifyCollisions(plan, model, cm, identityMap(), pairs, opt);
+}
+
+Scene wallScene(double x_center, double thickness) {
+  Scene s;
+  s.obstacles.push_back({"wall", Eigen::Vector3d(x_center, 0, 0), Eigen::Vector3d(thickness, 2, 2)});
+  return s;
+}
+
+// ---- distances ------------------------------------------------------------------------------
+
+TEST(CollisionEngine, FclMeshDistanceMatchesBruteForce) {
+  std::mt19937 rng(3);
+  const TriangleMesh a = lumpy(0.1, 1), b = lumpy(0.08, 2);
+  Scene empty;
+  const RobotModel ra = oneBodyRobot(a, Eigen::Vector3d::Zero());
+  const CollisionModel cma = detail::buildCollisionModel(ra, empty);
+  const RobotModel rb = oneBodyRobot(b, Eigen::Vector3d::Zero());
+  const CollisionModel cmb = detail::buildCollisionModel(rb, empty);
+  const BodyGeometry &A = cma.links[0], &B = cmb.links[0];
+  int separated = 0;
+  double worst = 0;
+  for (int i = 0; i < 300; ++i) {
+    const Eigen::Isometry3d XA = randomPose(rng, 0.2), XB = randomPose(rng, 0.2);
+    const detail::BodyDistance f = detail::meshDistanceFcl(A, XA, B, XB);
+    const MeshDistance brute = meshDistance(A.mesh, XA, B.mesh, XB);
+    if (brute.intersecting) {
+      EXPECT_EQ(f.distance, 0.0) << i;
+      continue;
+    }
+    ++separated;
+    worst = std::max(worst, std::abs(f.distance - brute.distance));
+    EXPECT_NEAR(f.distance, brute.distance, 1e-9) << i;
+    // Witness points: on the surfaces, and their distance is the distance.
+    EXPECT_NEAR((f.p_WB - f.p_WA).norm(), f.distance, 1e-9) << i;
+    // The hull bound is a lower bound of the mesh distance.
+    const double h = detail::hullDistanceLowerBound(A, XA, B, XB);
+    EXPECT_LE(h, brute.distance + 1e-12) << i;
+  }
+  EXPECT_GT(separated, 100);
+  RecordProperty("max_abs_difference_m", std::to_string(worst));
+}
+
+TEST(CollisionEngine, HullBoundIsTightForConvexBodies) {
+  // For convex meshes the hull is the mesh: the bound is within GJK's tolerance of the distance.
+  std::mt19937 rng(5);
+  Scene empty;
+  const RobotModel r = oneBodyRobot(makeBox({0.1, 0.2, 0.05}), Eigen::Vector3d::Zero());
+  const CollisionModel cm = detail::buildCollisionModel(r, empty);
+  const BodyGeometry& A = cm.links[0];
+  for (int i = 0; i < 100; ++i) {
+    const Eigen::Isometry3d XA = randomPose(rng, 0.5), XB = randomPose(rng, 0.5);
+    const MeshDistance brute = meshDistance(A.mesh, XA, A.mesh, XB);
+    const double h = detail::hullDistanceLowerBound(A, XA, A, XB);
+    EXPECT_LE(h, brute.distance + 1e-12);
+    if (!brute.intersecting) EXPECT_GT(h, brute.distance - 1e-6);
+  }
+}
+
+TEST(CollisionEngine, FloorDistanceIsLowestVertex) {
+  std::mt19937 rng(9);
+  Scene empty;
+  const TriangleMesh m = lumpy(0.1, 4);
+  const RobotModel r = oneBodyRobot(m, Eigen::Vector3d::Zero());
+  const CollisionModel cm = detail::buildCollisionModel(r, empty);
+  for (int i = 0; i < 50; ++i) {
+    const Eigen::Isometry3d X = randomPose(rng, 0.3);
+    double lowest = 1e9;
+    for (const Eigen::Vector3d& v : m.vertices) lowest = std::min(lowest, (X * v).z());
+    EXPECT_NEAR(detail::floorDistance(cm.links[0], X), lowest, 1e-15);
+  }
+}
+
+// ---- exact tie-break ------------------------------------------------------------------------
+
+TEST(ExactCheck, TouchingAndNearTouchingBoxes) {
+  const TriangleMesh box = makeBox({1, 1, 1});
+  Eigen::Isometry3d XA = Eigen::Isometry3d::Identity(), XB = Eigen::Isometry3d::Identity();
+  // Faces exactly touching (x = 0.5 on both).
+  XB.translation() = Eigen::Vector3d(1.0, 0.25, 0.125);
+  auto d = detail::exactDistanceBelow(box, XA, box, XB, 0.0, 1e-6);
+  EXPECT_TRUE(d.intersecting);
+  // 1e-9 apart: exactly not touching, but closer than a 1e-9 + 1e-12 margin.
+  XB.translation().x() = 1.0 + 1e-9;
+  d = detail::exactDistanceBelow(box, XA, box, XB, 0.0, 1e-6);
+  EXPECT_FALSE(d.intersecting);
+  EXPECT_NEAR(d.distance, 1e-9, 1e-15);
+  EXPECT_TRUE(detail::exactDistanceBelow(box, XA, box, XB, 1e-9 + 1e-12, 1e-6).below_margin);
+  EXPECT_FALSE(detail::exactDistanceBelow(box, XA, box, XB, 1e-9 - 1e-12, 1e-6).below_margin);
+  // Overlapping by 1e-9.
+  XB.translation().x() = 1.0 - 1e-9;
+  EXPECT_TRUE(detail::exactDistanceBelow(box, XA, box, XB, 0.0, 1e-6).intersecting);
+}
+
+TEST(ExactCheck, PointInMesh) {
+  const TriangleMesh box = makeBox({1, 1, 1});
+  const TriangleMesh ball = makeSphere(0.5, 12, 24);
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() << 2, 0, 0;
+  EXPECT_TRUE(detail::exactPointInMesh({2.1, 0.2, -0.3}, box, X));
+  EXPECT_FALSE(detail::exactPointInMesh({2.6, 0, 0}, box, X));
+  EXPECT_TRUE(detail::exactPointInMesh({2.5, 0, 0}, box, X));  // on the surface
+  EXPECT_TRUE(detail::exactPointInMesh({2.0, 0.0, 0.0}, ball, X));
+  EXPECT_FALSE(detail::exactPointInMesh({2.0, 0.0, 0.51}, ball, X));
+}
+
+// ---- certification --------------------------------------------------------------------------
+
+TEST(Certification, TunnellingThroughThinWallIsFound) {
+  // A 2 cm cube moves 1 m along x in 10 ms; a 1 mm wall at x = 0.5 lies between its start and
+  // end. Samples at the plan's ends are both clear; the certified check must find the crossing.
+  const RobotModel model = oneBodyRobot(makeBox({0.02, 0.02, 0.02}), Eigen::Vector3d::Zero());
+  const Plan plan = linearPlan(0.01, {0.0, 0.0}, {1.0, 0.0});
+  const auto r = certifyObstacle(plan, model, wallScene(0.5, 0.001), 0.01);
+  ASSERT_EQ(r.pairs.size(), 1u);
+  EXPECT_TRUE(r.pairs[0].violated);
+  ASSERT_FALSE(r.violations.empty());
+  // The cube (half width 0.01) comes within the 1 cm margin of the wall's near face at
+  // x = 0.4995 - 0.01 - 0.01 = 0.4795 m, i.e. at t = 4.795 ms.
+  EXPECT_NEAR(r.violations.front().t, 0.004795, 0.01 / 1024 + 1e-6);
+}
+
+TEST(Certification, ClearMotionIsCertified) {
+  const RobotModel model = oneBodyRobot(makeBox({0.02, 0.02, 0.02}), Eigen::Vector3d::Zero());
+  const Plan plan = linearPlan(1.0, {0.0, 0.0}, {0.3, 0.5});
+  const auto r = certifyObstacle(plan, model, wallScene(0.5, 0.001), 0.01);
+  EXPECT_FALSE(r.pairs[0].violated);
+  EXPECT_FALSE(r.pairs[0].undecided);
+  EXPECT_DOUBLE_EQ(r.pairs[0].certified_fraction, 1.0);
+  EXPECT_TRUE(r.violations.empty());
+  EXPECT_TRUE(r.undecided.empty());
+  // Closest approach: at the end, cube at x = 0.3 rotated 0.5 rad: its corner reaches
+  // 0.3 + 0.01 (cos 0.5 + sin 0.5) from the wall face at 0.4995.
+  const double closest = 0.4995 - (0.3 + 0.01 * (std::cos(0.5) + std::sin(0.5)));
+  EXPECT_GE(r.pairs[0].certified_lower_bound, 0.01);
+  EXPECT_NEAR(r.pairs[0].min_distance, closest, 2e-3);
+  EXPECT_GE(r.pairs[0].min_distance, closest - 1e-9);
+}
+
+TEST(Certification, RotationDominatedGrazeOfACornerIsFound) {
+  // A 0.5 m rod on the rotating arm sweeps a quarter turn in 20 ms; a small box sits where the
+  // rod's tip passes at 45 degrees. At both ends the rod is far from the box.
+  TriangleMesh rod = makeBox({0.01, 0.01, 0.5});
+  const RobotModel model = oneBodyRobot(rod, Eigen::Vector3d(0, 0, -0.25));
+  const Plan plan = linearPlan(0.02, {0.0, 0.0}, {0.0, M_PI / 2});
+  Scene s;
+  // Rod tip at angle a: (-0.5 sin a, 0, -0.5 cos a) (rotation about +y). At 45 degrees the tip is
+  // at (-0.354, 0, -0.354); put a 2 cm box so that the tip penetrates it by 5 mm.
+  const double r = 0.5 - 0.005 + 0.01;
+  s.obstacles.push_back({"corner", Eigen::Vector3d(-r * std::sin(M_PI / 4), 0, -r * std::cos(M_PI / 4)),
+                         Eigen::Vector3d(0.02, 0.02, 0.02)});
+  const auto res = certifyObstacle(plan, model, s, 0.001);
+  EXPECT_TRUE(res.pairs[0].violated);
+  ASSERT_FALSE(res.violations.empty());
+  EXPECT_NEAR(res.violations.front().t, 0.01, 0.004);
+}
+
+TEST(Certification, BodyInsideObstacleIsFound) {
+  // A small cube entirely inside a big box: the surfaces never meet.
+  const RobotModel model = oneBodyRobot(makeBox({0.02, 0.02, 0.02}), Eigen::Vector3d::Zero());
+  const Plan plan = linearPlan(1.0, {0.5, 0.0}, {0.52, 0.0});
+  Scene s;
+  s.obstacles.push_back({"box", Eigen::Vector3d(0.5, 0, 0), Eigen::Vector3d(0.3, 0.3, 0.3)});
+  const auto r = certifyObstacle(plan, model, s, 0.01);
+  EXPECT_TRUE(r.pairs[0].violated);
+  ASSERT_FALSE(r.violations.empty());
+  EXPECT_NE(r.violations.front().detail.find("contained"), std::string::npos);
+}
+
+TEST(Certification, TouchingIsNeverCertifiedSafe) {
+  // A static cube whose face is 0, +1e-9 and -1e-9 m from the wall, margin 0.
+  for (double gap : {0.0, 1e-9, -1e-9}) {
+    const RobotModel model = oneBodyRobot(makeBox({0.02, 0.02, 0.02}), Eigen::Vector3d::Zero());
+    // Wall face at x = 0.4995; cube centred at x = 0.4995 - 0.01 - gap.
+    const double x = 0.4995 - 0.01 - gap;
+    const Plan plan = linearPlan(1.0, {x, 0.0}, {x, 0.0});
+    const auto r = certifyObstacle(plan, model, wallScene(0.5, 0.001), 0.0, 20);
+    EXPECT_TRUE(r.pairs[0].violated || r.pairs[0].undecided) << gap;
+    EXPECT_LT(r.pairs[0].certified_fraction, 1.0) << gap;
+  }
+}
+
+}  // namespace
+}  // namespace clearstep

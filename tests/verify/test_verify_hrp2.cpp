@@ -1,0 +1,123 @@
+// verify() end to end on the bundled HRP-2 with crafted plans: standing clear of a box is
+// certified; a box through a foot, a joint past its limit and bad options are caught.
+#include "plan_fixtures.h"
+
+#include <clearstep/geometry/model_summary.h>
+#include <clearstep/verify/verify.h>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+namespace clearstep {
+namespace {
+
+using ::testing::HasSubstr;
+
+class VerifyHrp2 : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    robot_ = test::loadBundledHrp2();
+    if (!robot_) FAIL() << "bundled HRP-2 missing";
+  }
+  std::optional<test::TestRobot> robot_;
+};
+
+Scene boxAt(double x_near, double depth, double height) {
+  Obstacle o;
+  o.depth = depth;
+  o.height = height;
+  Scene s;
+  s.obstacles.push_back(obstacleBox(o, x_near));
+  return s;
+}
+
+TEST_F(VerifyHrp2, StandingClearOfABoxIsCertifiedSafe) {
+  const Plan plan = test::standingPlan(*robot_, 2.0);
+  const VerificationReport r = verify(plan, robot_->model, robot_->profile, boxAt(0.4, 0.05, 0.15));
+  EXPECT_EQ(r.verdict, Verdict::CertifiedSafe) << r.summary;
+  EXPECT_DOUBLE_EQ(r.certified_fraction, 1.0);
+  EXPECT_TRUE(r.violations.empty());
+  // Every link with geometry vs the obstacle and the floor, and every non-excluded link pair.
+  std::size_t links = 0;
+  for (const Link& l : robot_->model.links()) links += l.collision.empty() ? 0 : 1;
+  std::size_t self = 0;
+  for (std::size_t i = 0; i < robot_->model.links().size(); ++i)
+    for (std::size_t k = i + 1; k < robot_->model.links().size(); ++k)
+      if (!isExcludedPair(robot_->profile, robot_->model.links()[i].name, robot_->model.links()[k].name))
+        ++self;
+  // Both soles are in stance the whole time: their floor pairs are not checked.
+  EXPECT_EQ(r.pairs.size(), links + (links - 2) + self);
+  for (const PairResult& p : r.pairs) EXPECT_GE(p.min_distance, p.margin) << p.a << "/" << p.b;
+}
+
+TEST_F(VerifyHrp2, BoxThroughTheFootIsUnsafeAndNamesTheFoot) {
+  const Plan plan = test::standingPlan(*robot_, 1.0);
+  // A 2 cm box under the right toe region: the right foot link penetrates it.
+  const VerificationReport r = verify(plan, robot_->model, robot_->profile, boxAt(0.10, 0.02, 0.03));
+  ASSERT_EQ(r.verdict, Verdict::Unsafe) << r.summary;
+  ASSERT_TRUE(r.first_violation.has_value());
+  bool foot = false;
+  for (const Violation& v : r.violations)
+    foot |= v.kind == CheckKind::Obstacle && (v.a == robot_->profile.right_leg.foot_link ||
+                                              v.a == robot_->profile.left_leg.foot_link);
+  EXPECT_TRUE(foot);
+}
+
+TEST_F(VerifyHrp2, BoxWithinTheMarginIsUnsafe) {
+  // Box 5 mm in front of the toes (toe at x = d1 + sole offset), margin 10 mm.
+  const Plan plan = test::standingPlan(*robot_, 1.0);
+  const auto X = forwardKinematics(robot_->model, test::standingBasePose(robot_->profile),
+                                   standingConfiguration(robot_->profile, robot_->model));
+  double toe = -1;
+  for (const Link& l : robot_->model.links())
+    if (l.name == robot_->profile.right_leg.foot_link)
+      toe = collisionBoundingBox(robot_->model, X).max().x();
+  ASSERT_GT(toe, 0);
+  const VerificationReport near = verify(plan, robot_->model, robot_->profile, boxAt(toe + 0.005, 0.05, 0.15));
+  EXPECT_EQ(near.verdict, Verdict::Unsafe) << near.summary;
+  VerifyOptions loose;
+  loose.obstacle_margin_m = 0.002;
+  const VerificationReport ok = verify(plan, robot_->model, robot_->profile, boxAt(toe + 0.005, 0.05, 0.15), loose);
+  EXPECT_EQ(ok.verdict, Verdict::CertifiedSafe) << ok.summary;
+}
+
+TEST_F(VerifyHrp2, JointOneDegreePastItsLimitForFiveMsIsUnsafe) {
+  const RobotModel& m = robot_->model;
+  const int qi = m.qIndex("RARM_JOINT3");  // elbow, upper limit 2 deg
+  const double upper = m.joints()[static_cast<std::size_t>(m.jointOfQ(qi))].limits.upper;
+  const Eigen::VectorXd stand = standingConfiguration(robot_->profile, m);
+  const Eigen::Isometry3d X_WB = test::standingBasePose(robot_->profile);
+  // The elbow rises to upper + 1 deg and is back below the limit 5 ms later (a parabola).
+  const double peak = upper + test::deg(1.0), t_peak = 0.5, half = 0.0025;
+  const double a = test::deg(1.0) / (half * half);
+  const Plan plan = test::planFromFunction(m, test::linspace(0, 1, 401), [&](double t) {
+    Eigen::VectorXd q = stand;
+    q[qi] = std::min(upper - 0.01, peak - a * (t - t_peak) * (t - t_peak));
+    return test::FixturePose{X_WB, q};
+  });
+  const VerificationReport r = verify(plan, m, robot_->profile, boxAt(0.4, 0.05, 0.15));
+  ASSERT_EQ(r.verdict, Verdict::Unsafe) << r.summary;
+  bool found = false;
+  for (const Violation& v : r.violations)
+    if (v.kind == CheckKind::JointPosition && v.a == "RARM_JOINT3") {
+      found = true;
+      EXPECT_NEAR(v.t, t_peak, 0.003);
+      EXPECT_GT(v.amount, test::deg(0.5));
+    }
+  EXPECT_TRUE(found);
+}
+
+TEST_F(VerifyHrp2, InvalidOptionsAreRejectedWithTheirName) {
+  const Plan plan = test::standingPlan(*robot_, 1.0);
+  VerifyOptions o;
+  o.obstacle_margin_m = -0.01;
+  EXPECT_THAT([&] { verify(plan, robot_->model, robot_->profile, boxAt(0.4, 0.05, 0.15), o); },
+              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("obstacle_margin_m")));
+  o = VerifyOptions{};
+  o.sample_period_s = 0;
+  EXPECT_THAT([&] { o.validate(); },
+              ::testing::ThrowsMessage<std::invalid_argument>(HasSubstr("sample_period_s")));
+}
+
+}  // namespace
+}  // namespace clearstep
