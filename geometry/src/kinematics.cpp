@@ -24,9 +24,10 @@ void checkConfiguration(const char* fn, const RobotModel& model, const Eigen::Is
   }
   for (Eigen::Index i = 0; i < q.size(); ++i)
     if (!std::isfinite(q[i]))
-      throw std::invalid_argument(std::string(fn) + "(): q[" + std::to_string(i) + "] (joint '" +
-                                  model.joints()[static_cast<std::size_t>(model.jointOfQ(static_cast<int>(i)))].name +
-                                  "') is not finite");
+      throw std::invalid_argument(
+          std::string(fn) + "(): q[" + std::to_string(i) + "] (joint '" +
+          model.joints()[static_cast<std::size_t>(model.jointOfQ(static_cast<int>(i)))].name +
+          "') is not finite");
   if (!X_WB.matrix().allFinite())
     throw std::invalid_argument(std::string(fn) + "(): the base pose is not finite");
 }

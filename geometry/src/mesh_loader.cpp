@@ -1,10 +1,10 @@
 // Mesh loading through assimp. assimp types stay in this file.
 #include <clearstep/geometry/mesh_io.h>
 
-#include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <assimp/version.h>
+#include <assimp/Importer.hpp>
 
 #include <array>
 #include <cmath>
@@ -123,9 +123,9 @@ TriangleMesh loadMesh(const std::string& path, const MeshLoadLimits& limits,
 
   Assimp::Importer importer;
   // Points and lines are dropped rather than kept as degenerate faces.
-  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
-  const aiScene* scene =
-      importer.ReadFile(path, aiProcess_Triangulate | aiProcess_SortByPType);
+  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
+                              aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  const aiScene* scene = importer.ReadFile(path, aiProcess_Triangulate | aiProcess_SortByPType);
   if (!scene || !scene->mRootNode || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE)) {
     const std::string why = importer.GetErrorString();
     fail(path, "cannot be read as a mesh" + (why.empty() ? std::string() : " (" + why + ")"));

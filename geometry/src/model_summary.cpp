@@ -15,7 +15,8 @@ Eigen::AlignedBox3d collisionBoundingBox(const RobotModel& model,
 std::vector<int> legLinks(const RobotModel& model, const RobotProfile& profile) {
   std::vector<int> out;
   for (const LegProfile* leg : {&profile.right_leg, &profile.left_leg}) {
-    const int first = model.joints()[static_cast<std::size_t>(model.jointIndex(leg->joints.front()))].child_link;
+    const int first =
+        model.joints()[static_cast<std::size_t>(model.jointIndex(leg->joints.front()))].child_link;
     for (int l : subtreeLinks(model, first)) out.push_back(l);
   }
   return out;
@@ -43,8 +44,9 @@ ModelSummary summarize(const RobotModel& model, const RobotProfile* profile) {
   s.fixed_joints = model.joints().size() - s.moving_joints;
   s.total_mass = model.totalMass();
   for (const Link& l : model.links()) {
-    for (const auto& [role, geoms] : {std::pair<const char*, const std::vector<LinkGeometry>*>{"collision", &l.collision},
-                                      {"visual", &l.visual}})
+    for (const auto& [role, geoms] :
+         {std::pair<const char*, const std::vector<LinkGeometry>*>{"collision", &l.collision},
+          {"visual", &l.visual}})
       for (const LinkGeometry& g : *geoms) {
         s.meshes.push_back({l.name, role, g.source, g.mesh->triangles.size(), g.hash});
         if (std::string(role) == "collision") s.collision_triangles += g.mesh->triangles.size();
@@ -54,12 +56,13 @@ ModelSummary summarize(const RobotModel& model, const RobotProfile* profile) {
       model, forwardKinematics(model, Eigen::Isometry3d::Identity(), model.zeroConfiguration()));
   if (profile) {
     double leg_mass = 0;
-    for (int l : legLinks(model, *profile)) leg_mass += model.links()[static_cast<std::size_t>(l)].inertial.mass;
+    for (int l : legLinks(model, *profile))
+      leg_mass += model.links()[static_cast<std::size_t>(l)].inertial.mass;
     s.leg_mass = leg_mass;
     if (s.total_mass > 0) s.share_outside_legs = (s.total_mass - leg_mass) / s.total_mass;
-    s.bbox_standing = collisionBoundingBox(
-        model, forwardKinematics(model, standingBasePose(model, *profile),
-                                 standingConfiguration(*profile, model)));
+    s.bbox_standing =
+        collisionBoundingBox(model, forwardKinematics(model, standingBasePose(model, *profile),
+                                                      standingConfiguration(*profile, model)));
   }
   s.warnings = model.warnings();
   return s;

@@ -55,7 +55,8 @@ struct Reader {
     std::vector<Point2> out;
     for (std::size_t i = 0; i < v.size(); ++i) {
       const std::string f = field + "[" + std::to_string(i) + "]";
-      if (!v[i].is_array() || v[i].size() != 2) fail(f, "must be an [x, z] pair, got " + v[i].dump());
+      if (!v[i].is_array() || v[i].size() != 2)
+        fail(f, "must be an [x, z] pair, got " + v[i].dump());
       out.emplace_back(number(v[i][0], f), number(v[i][1], f));
     }
     return out;
@@ -66,14 +67,17 @@ struct Reader {
     return {number(v[0], field), number(v[1], field), number(v[2], field)};
   }
 
-  void requireLink(const RobotModel& model, const std::string& name, const std::string& field) const {
-    if (!model.findLink(name)) fail(field, "names link '" + name + "', which model '" + model.name() + "' does not have");
+  void requireLink(const RobotModel& model, const std::string& name,
+                   const std::string& field) const {
+    if (!model.findLink(name))
+      fail(field, "names link '" + name + "', which model '" + model.name() + "' does not have");
   }
 
   int requireMovingJoint(const RobotModel& model, const std::string& name,
                          const std::string& field) const {
     auto j = model.findJoint(name);
-    if (!j) fail(field, "names joint '" + name + "', which model '" + model.name() + "' does not have");
+    if (!j)
+      fail(field, "names joint '" + name + "', which model '" + model.name() + "' does not have");
     if (model.joints()[static_cast<std::size_t>(*j)].q_index < 0)
       fail(field, "names joint '" + name + "', which is fixed");
     return *j;
@@ -103,7 +107,8 @@ struct Reader {
     std::vector<std::string> path;
     for (int li = foot; li >= 0 && model.links()[static_cast<std::size_t>(li)].name != waist;) {
       const int ji = model.links()[static_cast<std::size_t>(li)].parent_joint;
-      if (ji < 0) fail(f + ".foot_link", "'" + out.foot_link + "' is not below waist link '" + waist + "'");
+      if (ji < 0)
+        fail(f + ".foot_link", "'" + out.foot_link + "' is not below waist link '" + waist + "'");
       const Joint& j = model.joints()[static_cast<std::size_t>(ji)];
       if (j.q_index >= 0) path.insert(path.begin(), j.name);
       li = j.parent_link;
@@ -162,13 +167,15 @@ RobotProfile loadProfile(const std::string& path, const RobotModel& model) {
   p.sole_width = r.positive(r.at(foot, "foot", "sole_width"), "foot.sole_width");
 
   const json& outline = r.at(doc, "", "sagittal_outline");
-  p.outline.thigh = r.points(r.at(outline, "sagittal_outline", "thigh"), "sagittal_outline.thigh", 2);
-  p.outline.shank = r.points(r.at(outline, "sagittal_outline", "shank"), "sagittal_outline.shank", 3);
+  p.outline.thigh =
+      r.points(r.at(outline, "sagittal_outline", "thigh"), "sagittal_outline.thigh", 2);
+  p.outline.shank =
+      r.points(r.at(outline, "sagittal_outline", "shank"), "sagittal_outline.shank", 3);
   p.outline.foot = r.points(r.at(outline, "sagittal_outline", "foot"), "sagittal_outline.foot", 3);
 
   const json& stand = r.at(doc, "", "standing_posture");
-  p.standing_waist_height = r.positive(r.at(stand, "standing_posture", "waist_height"),
-                                       "standing_posture.waist_height");
+  p.standing_waist_height =
+      r.positive(r.at(stand, "standing_posture", "waist_height"), "standing_posture.waist_height");
   const json& sj = r.at(stand, "standing_posture", "joints_deg");
   if (!sj.is_object()) r.fail("standing_posture.joints_deg", "must be an object {joint: degrees}");
   for (const auto& [name, value] : sj.items()) {

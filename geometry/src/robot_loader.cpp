@@ -105,7 +105,8 @@ fs::path resolveMesh(Context& ctx, const std::string& uri, const std::string& wh
     raw = fs::path(uri).is_absolute() ? fs::path(uri) : ctx.base_dir / uri;
   }
   const fs::path canon = canonicalOrEmpty(raw);
-  if (canon.empty()) fail(ctx, where + ": mesh '" + uri + "' not found (looked for " + raw.string() + ")");
+  if (canon.empty())
+    fail(ctx, where + ": mesh '" + uri + "' not found (looked for " + raw.string() + ")");
   for (const fs::path& root : ctx.roots)
     if (isInside(canon, root)) return canon;
   std::string roots;
@@ -127,7 +128,8 @@ std::shared_ptr<const TriangleMesh> meshFor(Context& ctx, const urdf::Geometry& 
     }
     case urdf::Geometry::CYLINDER: {
       const auto& c = static_cast<const urdf::Cylinder&>(geom);
-      if (!(c.radius > 0) || !(c.length > 0) || !std::isfinite(c.radius) || !std::isfinite(c.length))
+      if (!(c.radius > 0) || !(c.length > 0) || !std::isfinite(c.radius) ||
+          !std::isfinite(c.length))
         fail(ctx, where + ": <cylinder> radius and length must be positive and finite");
       source = "cylinder";
       return std::make_shared<const TriangleMesh>(makeCylinder(c.radius, c.length));
@@ -147,7 +149,8 @@ std::shared_ptr<const TriangleMesh> meshFor(Context& ctx, const urdf::Geometry& 
                       fmt(scale.y()) + " " + fmt(scale.z()) + " (must be finite and non-zero)");
       const fs::path path = resolveMesh(ctx, m.filename, where);
       source = path.string();
-      const std::string key = source + "|" + fmt(scale.x()) + "," + fmt(scale.y()) + "," + fmt(scale.z());
+      const std::string key =
+          source + "|" + fmt(scale.x()) + "," + fmt(scale.y()) + "," + fmt(scale.z());
       if (auto it = ctx.cache.find(key); it != ctx.cache.end()) return it->second;
       TriangleMesh mesh;
       try {
@@ -254,21 +257,21 @@ RobotModel loadRobotFromString(const std::string& urdf_xml, const std::string& b
       if (v) all_geometry.push_back(v->geometry);
   }
   for (const auto& g : all_geometry)
-        if (g && g->type == urdf::Geometry::MESH) {
-          const std::string& f = static_cast<const urdf::Mesh&>(*g).filename;
-          if (f.rfind("package://", 0) != 0) continue;
-          const std::string name = f.substr(10, f.find('/', 10) - 10);
-          if (name.empty() || ctx.packages.count(name)) continue;
-          for (fs::path d = canonicalOrEmpty(ctx.base_dir); !d.empty() && d != d.root_path();
-               d = d.parent_path())
-            if (d.filename() == name) {
-              ctx.packages[name] = d;
-              ctx.roots.push_back(d);
-              ctx.warnings.push_back("package '" + name + "' resolved to " + d.string() +
-                                     " (the URDF's enclosing directory of that name)");
-              break;
-            }
+    if (g && g->type == urdf::Geometry::MESH) {
+      const std::string& f = static_cast<const urdf::Mesh&>(*g).filename;
+      if (f.rfind("package://", 0) != 0) continue;
+      const std::string name = f.substr(10, f.find('/', 10) - 10);
+      if (name.empty() || ctx.packages.count(name)) continue;
+      for (fs::path d = canonicalOrEmpty(ctx.base_dir); !d.empty() && d != d.root_path();
+           d = d.parent_path())
+        if (d.filename() == name) {
+          ctx.packages[name] = d;
+          ctx.roots.push_back(d);
+          ctx.warnings.push_back("package '" + name + "' resolved to " + d.string() +
+                                 " (the URDF's enclosing directory of that name)");
+          break;
         }
+    }
 
   if (urdf->joints_.size() > options.max_joints)
     fail(ctx, std::to_string(urdf->joints_.size()) + " joints exceeds the limit of " +
@@ -320,8 +323,7 @@ RobotModel loadRobotFromString(const std::string& urdf_xml, const std::string& b
     j.X_PJ = toIsometry(ctx, uj->parent_to_joint_origin_transform, where);
     if (j.type != JointType::Fixed) {
       const Eigen::Vector3d axis(uj->axis.x, uj->axis.y, uj->axis.z);
-      if (!axis.allFinite())
-        fail(ctx, where + ": <axis xyz> has a non-finite value");
+      if (!axis.allFinite()) fail(ctx, where + ": <axis xyz> has a non-finite value");
       const double n = axis.norm();
       if (n < 1e-9)
         fail(ctx, where + ": <axis xyz=\"" + fmt(axis.x()) + " " + fmt(axis.y()) + " " +
@@ -366,7 +368,8 @@ RobotModel loadRobot(const std::string& urdf_path, const RobotLoadOptions& optio
   const std::uintmax_t bytes = fs::file_size(urdf_path, ec);
   if (ec || bytes > options.max_urdf_bytes)
     throw std::runtime_error("loadRobot(): " + urdf_path + ": " + std::to_string(bytes) +
-                             " bytes exceeds the limit of " + std::to_string(options.max_urdf_bytes) +
+                             " bytes exceeds the limit of " +
+                             std::to_string(options.max_urdf_bytes) +
                              " (RobotLoadOptions::max_urdf_bytes)");
   std::ifstream in(urdf_path, std::ios::binary);
   if (!in) throw std::runtime_error("loadRobot(): " + urdf_path + ": cannot be opened");

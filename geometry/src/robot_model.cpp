@@ -99,8 +99,8 @@ RobotModel::RobotModel(std::string name, std::vector<Link> links, std::vector<Jo
     Link& child = links[static_cast<std::size_t>(joints[i].child_link)];
     if (child.parent_joint >= 0)
       fail("link '" + child.name + "' is the child of two joints, '" +
-           joints[static_cast<std::size_t>(child.parent_joint)].name + "' and '" +
-           joints[i].name + "'");
+           joints[static_cast<std::size_t>(child.parent_joint)].name + "' and '" + joints[i].name +
+           "'");
     child.parent_joint = static_cast<int>(i);
   }
   std::vector<int> roots;
@@ -139,7 +139,8 @@ RobotModel::RobotModel(std::string name, std::vector<Link> links, std::vector<Jo
   }
   // Re-index joints in topological order.
   std::vector<int> new_index(joints.size());
-  for (std::size_t k = 0; k < order.size(); ++k) new_index[static_cast<std::size_t>(order[k])] = static_cast<int>(k);
+  for (std::size_t k = 0; k < order.size(); ++k)
+    new_index[static_cast<std::size_t>(order[k])] = static_cast<int>(k);
   joints_.reserve(joints.size());
   for (int j : order) joints_.push_back(std::move(joints[static_cast<std::size_t>(j)]));
   for (Link& l : links) l.parent_joint = -1;

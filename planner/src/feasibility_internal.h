@@ -32,9 +32,9 @@ struct PlanarLegPose {
   Point2 hip = Point2::Zero(), knee = Point2::Zero(), ankle = Point2::Zero();
   std::array<double, 3> theta{};  ///< planar body angles of thigh, shank, foot, rad
   std::array<double, 3> cos_theta{}, sin_theta{};  ///< their cosines and sines
-  std::array<double, 3> q{};      ///< model joint values, rad
-  double joint_violation = 0;     ///< max over joints of the excess beyond the (tightened) range
-  double reach_violation = 0;     ///< m beyond the reachable hip-ankle distance, else <= 0
+  std::array<double, 3> q{};                       ///< model joint values, rad
+  double joint_violation = 0;  ///< max over joints of the excess beyond the (tightened) range
+  double reach_violation = 0;  ///< m beyond the reachable hip-ankle distance, else <= 0
 };
 
 /** Closed-form planar IK: hip at waist + p_WH, ankle at `ankle`, foot body angle `alpha`;
@@ -48,13 +48,28 @@ PlanarLegPose planarLegIk(const SagittalLegModel& leg, const Point2& waist, cons
 PlanarLegPose planarLegFk(const SagittalLegModel& leg, const Point2& waist,
                           const std::array<double, 3>& q);
 
+/** The obstacle rectangle [x0, x1] x [0, h]. */
+struct Box {
+  double x0 = 0, x1 = 0, h = 0;
+};
+
 /** A convex piece of a leg outline in its body frame: a segment (2 points) or a convex polygon
  *  (>= 3 points, counter-clockwise). */
 struct OutlinePiece {
   int body = 0;                ///< 0 thigh (hip frame), 1 shank (knee frame), 2 foot (ankle)
   int part = 0;                ///< index into LegOutline::parts (for the exact re-check)
   std::vector<Point2> points;  ///< body frame, m
+  /** Unit outward normal of edge i -> i + 1 (both normals of a segment: edge 0 -> 1 and
+   *  1 -> 0), body frame. */
+  std::vector<Point2> normals;
+  std::vector<int> normal_vertex;  ///< a vertex on the edge of each normal
 };
+
+/** separation() of a piece placed at `pose` from the box, computed with the piece's cached
+ *  normals; when the box axes alone already give a value >= cutoff, returns that (a value
+ *  >= cutoff, not necessarily the separation): callers want the minimum over pieces. */
+double pieceSeparation(const OutlinePiece& piece, const PlanarLegPose& pose, const Box& box,
+                       double cutoff, std::vector<Point2>& scratch);
 
 /** One leg's outline: the original parts (for the exact predicates) and their convex pieces. */
 struct LegOutline {
@@ -79,11 +94,6 @@ inline Point2 bodyOrigin(const PlanarLegPose& p, int b) {
 /** Places body-frame points in the world. */
 void placePoints(const std::vector<Point2>& body_points, const PlanarLegPose& pose, int body,
                  std::vector<Point2>& out);
-
-/** The obstacle rectangle [x0, x1] x [0, h]. */
-struct Box {
-  double x0 = 0, x1 = 0, h = 0;
-};
 
 /** Separating-axis value of a convex piece (world points; segment or CCW polygon) and the box:
  *  > 0 when disjoint (a lower bound of the distance), <= 0 when they meet (minus the
@@ -132,8 +142,8 @@ struct SnapshotState {
 
 /** The optimisation model for one depth and a set of phases (file doc of feasibility.h).
  *  Variables: [h, s, r, z, a, c, raise, (b, z_ankle, alpha) per phase-1 crossing, same per
- *  phase-3 crossing]. Constraints: 8 per included snapshot, each g <= 0: collision lead, collision rear,
- *  joints lead, joints rear, reach lead, reach rear, balance, swing floor. */
+ *  phase-3 crossing]. Constraints: 8 per included snapshot, each g <= 0: collision lead, collision
+ * rear, joints lead, joints rear, reach lead, reach rear, balance, swing floor. */
 class FeasibilityModel {
  public:
   FeasibilityModel(const SagittalRobotModel& robot, double depth, const FeasibilityOptions& options,
@@ -144,6 +154,11 @@ class FeasibilityModel {
   const std::vector<double>& lowerBounds() const { return lb_; }
   const std::vector<double>& upperBounds() const { return ub_; }
   std::vector<double> initialGuess() const;
+  /** The waist heights the legs allow with both feet under the hip: [ankle + the hip-ankle
+   *  distance at the knee's upper limit, ankle + the distance at min_knee_flexion], m. */
+  std::pair<double, double> waistHeightRange() const;
+  /** Index of the waist height variable. */
+  static constexpr int kWaistHeightIndex = 3;
   double depth() const { return w_; }
 
   /** x_o of a point. */
@@ -190,6 +205,8 @@ class FeasibilityModel {
 
  private:
   void evaluate(const double* x, const SnapshotState& s, double* g) const;
+  /** Entries 2..7 of evaluate() (everything but the collisions). */
+  void evaluateKinematics(const SnapshotState& s, double* g) const;
   std::vector<SnapshotState> buildStates(const double* x, bool all) const;
   double legSeparation(const PlanarLegPose& pose, const LegOutline& outline, const Box& box) const;
 

@@ -244,7 +244,8 @@ SagittalLegModel readLeg(const Reader& r, const json& j, const std::string& f) {
   if (!joints.is_array() || joints.size() != 3)
     r.fail(f + ".joints", "must be an array of 3 joint names");
   for (std::size_t i = 0; i < 3; ++i) {
-    if (!joints[i].is_string()) r.fail(f + ".joints[" + std::to_string(i) + "]", "must be a string");
+    if (!joints[i].is_string())
+      r.fail(f + ".joints[" + std::to_string(i) + "]", "must be a string");
     l.joints[i] = joints[i].get<std::string>();
   }
   l.sign = r.triple(j, f, "sign");

@@ -299,6 +299,19 @@ LegOutline makeLegOutline(const SagittalLegModel& leg, bool close_shank_gap) {
   out.parts.push_back({"shank", 1, leg.shank});
   if (close_shank_gap) out.parts.push_back({"shank axis", 1, {Point2::Zero(), leg.p_KA}});
   out.parts.push_back({"foot", 2, leg.foot});
+  auto finish = [](OutlinePiece& piece) {
+    const std::size_t n = piece.points.size();
+    const std::size_t edges = n == 2 ? 2 : n;
+    for (std::size_t e = 0; e < edges; ++e) {
+      const Point2& a = piece.points[e % n];
+      const Point2& b = piece.points[(e + 1) % n];
+      const Point2 d = b - a;
+      const double len = d.norm();
+      if (!(len > 0)) continue;
+      piece.normals.emplace_back(d.y() / len, -d.x() / len);
+      piece.normal_vertex.push_back(static_cast<int>(e % n));
+    }
+  };
   for (std::size_t i = 0; i < out.parts.size(); ++i) {
     const LegOutline::Part& part = out.parts[i];
     const std::string what = leg.name + " " + part.name;
@@ -306,7 +319,7 @@ LegOutline makeLegOutline(const SagittalLegModel& leg, bool close_shank_gap) {
       throw std::invalid_argument("makeLegOutline(): the " + what + " outline has " +
                                   std::to_string(part.points.size()) + " points; need >= 2");
     if (part.points.size() == 2) {
-      out.pieces.push_back({part.body, static_cast<int>(i), part.points});
+      out.pieces.push_back({part.body, static_cast<int>(i), part.points, {}, {}});
       continue;
     }
     std::vector<Point2> p = part.points;
@@ -315,13 +328,39 @@ LegOutline makeLegOutline(const SagittalLegModel& leg, bool close_shank_gap) {
       throw std::invalid_argument("makeLegOutline(): the " + what + " outline has zero area");
     if (area2 < 0) std::reverse(p.begin(), p.end());
     if (isConvexCcw(p)) {
-      out.pieces.push_back({part.body, static_cast<int>(i), p});
+      out.pieces.push_back({part.body, static_cast<int>(i), p, {}, {}});
       continue;
     }
     for (auto& tri : triangulate(p, what))
-      out.pieces.push_back({part.body, static_cast<int>(i), std::move(tri)});
+      out.pieces.push_back({part.body, static_cast<int>(i), std::move(tri), {}, {}});
   }
+  for (OutlinePiece& piece : out.pieces) finish(piece);
   return out;
+}
+
+double pieceSeparation(const OutlinePiece& piece, const PlanarLegPose& pose, const Box& box,
+                       double cutoff, std::vector<Point2>& placed) {
+  placePoints(piece.points, pose, piece.body, placed);
+  double min_x = kInf, max_x = -kInf, min_z = kInf, max_z = -kInf;
+  for (const Point2& p : placed) {
+    min_x = std::min(min_x, p.x());
+    max_x = std::max(max_x, p.x());
+    min_z = std::min(min_z, p.y());
+    max_z = std::max(max_z, p.y());
+  }
+  double sep = std::max(std::max(box.x0 - max_x, min_x - box.x1), std::max(min_z - box.h, -max_z));
+  if (sep >= cutoff) return sep;
+  const std::size_t b = static_cast<std::size_t>(piece.body);
+  const double c = pose.cos_theta[b], s = pose.sin_theta[b];
+  for (std::size_t e = 0; e < piece.normals.size(); ++e) {
+    const Point2& nb = piece.normals[e];
+    const double nx = nb.x() * c + nb.y() * s, nz = -nb.x() * s + nb.y() * c;
+    // The box corner minimising n.q.
+    const double qx = nx >= 0 ? box.x0 : box.x1, qz = nz >= 0 ? 0.0 : box.h;
+    const Point2& a = placed[static_cast<std::size_t>(piece.normal_vertex[e])];
+    sep = std::max(sep, nx * (qx - a.x()) + nz * (qz - a.y()));
+  }
+  return sep;
 }
 
 void placePoints(const std::vector<Point2>& body_points, const PlanarLegPose& pose, int body,
@@ -368,9 +407,16 @@ double separation(const std::vector<Point2>& piece, const Box& box) {
 }
 
 double lowestInSlab(const std::vector<Point2>& piece, double x0, double x1) {
+  double min_x = kInf, max_x = -kInf;
+  for (const Point2& p : piece) {
+    min_x = std::min(min_x, p.x());
+    max_x = std::max(max_x, p.x());
+  }
+  if (max_x < x0 || min_x > x1) return kInf;
   // Clip to x >= x0 then x <= x1 (Sutherland-Hodgman; for a segment, the same on its ends).
-  auto clip = [](const std::vector<Point2>& in, double bound, double side) {
-    std::vector<Point2> out;
+  auto clip = [](const std::vector<Point2>& in, double bound, double side,
+                 std::vector<Point2>& out) {
+    out.clear();
     const std::size_t n = in.size();
     const bool closed = n > 2;
     for (std::size_t i = 0; i < n; ++i) {
@@ -385,14 +431,14 @@ double lowestInSlab(const std::vector<Point2>& piece, double x0, double x1) {
         out.emplace_back(bound, a.y() + t * (b.y() - a.y()));
       }
     }
-    return out;
   };
-  std::vector<Point2> p = clip(piece, x0, 1.0);
-  if (p.empty()) return kInf;
-  p = clip(p, x1, -1.0);
-  if (p.empty()) return kInf;
+  thread_local std::vector<Point2> once, twice;
+  clip(piece, x0, 1.0, once);
+  if (once.empty()) return kInf;
+  clip(once, x1, -1.0, twice);
+  if (twice.empty()) return kInf;
   double lo = kInf, hi = -kInf;
-  for (const Point2& v : p) {
+  for (const Point2& v : twice) {
     lo = std::min(lo, v.y());
     hi = std::max(hi, v.y());
   }

@@ -79,6 +79,19 @@ std::vector<double> FeasibilityModel::initialGuess() const {
   return x;
 }
 
+std::pair<double, double> FeasibilityModel::waistHeightRange() const {
+  const SagittalLegModel& leg = robot_.lead;
+  const double L1 = leg.p_HK.norm(), L2 = leg.p_KA.norm();
+  auto reach = [&](double flexion) {
+    return std::sqrt(L1 * L1 + L2 * L2 + 2 * L1 * L2 * std::cos(flexion));
+  };
+  const double knee_max = leg.upper[1] * leg.sign[1] > leg.lower[1] * leg.sign[1]
+                              ? leg.upper[1] * leg.sign[1]
+                              : leg.lower[1] * leg.sign[1];
+  const double base = ankle_z_ - leg.p_WH.y();
+  return {base + reach(std::min(knee_max, kPi)), base + reach(std::max(0.0, knee_min_))};
+}
+
 double FeasibilityModel::obstacleDistance(const double* x) const {
   const double d1 = robot_.toe_length, d2 = robot_.heel_length;
   return d1 + gap_ + x[kR] * (x[kS] - w_ - d1 - d2 - 2 * gap_);
@@ -179,10 +192,8 @@ double FeasibilityModel::legSeparation(const PlanarLegPose& pose, const LegOutli
                                        const Box& box) const {
   thread_local std::vector<Point2> placed;
   double sep = kInf;
-  for (const OutlinePiece& piece : outline.pieces) {
-    placePoints(piece.points, pose, piece.body, placed);
-    sep = std::min(sep, separation(placed, box));
-  }
+  for (const OutlinePiece& piece : outline.pieces)
+    sep = std::min(sep, pieceSeparation(piece, pose, box, sep, placed));
   return sep;
 }
 
@@ -212,6 +223,10 @@ void FeasibilityModel::evaluate(const double* x, const SnapshotState& st, double
   const Box box{x_o, x_o + w_, std::max(0.0, x[kH])};
   g[0] = clearance_ - legSeparation(st.lead, lead_outline_, box);
   g[1] = clearance_ - legSeparation(st.rear, rear_outline_, box);
+  evaluateKinematics(st, g);
+}
+
+void FeasibilityModel::evaluateKinematics(const SnapshotState& st, double* g) const {
   g[2] = st.lead.joint_violation;
   g[3] = st.rear.joint_violation;
   g[4] = st.lead.reach_violation + kInnerMargin;
@@ -243,7 +258,7 @@ double FeasibilityModel::penalised(const double* x, double penalty) const {
   g.resize(8);
   double excess = 0, h = kInf;
   for (const SnapshotState& st : states(x)) {
-    evaluate(x, st, g.data());
+    evaluateKinematics(st, g.data());
     for (std::size_t i = 2; i < 8; ++i) excess += std::max(0.0, g[i]);
     h = std::min(h, heightMarginOf(x, st) + x[kH]);
   }

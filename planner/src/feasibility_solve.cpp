@@ -41,7 +41,7 @@ nlopt_algorithm algorithmByName(const std::string& name) {
 /** A point of a model and its certified height. */
 struct Solution {
   std::vector<double> x;
-  double h = -kInf;       ///< certified h_max; -inf when not certified
+  double h = -kInf;  ///< certified h_max; -inf when not certified
   bool certified = false;
 };
 
@@ -109,7 +109,7 @@ double penalisedObjective(unsigned n, const double* x, double* grad, void* data)
  *  it clears when it satisfies every non-collision constraint, else x[0] = 0. */
 std::vector<double> runGlobal(const FeasibilityModel& model, const std::string& algorithm,
                               int max_evaluations, int population, unsigned long seed,
-                              long& evaluations) {
+                              std::pair<double, double> waist_band, long& evaluations) {
   const unsigned n = static_cast<unsigned>(model.dimension());
   nlopt_opt opt = nlopt_create(algorithmByName(algorithm), n);
   if (!opt) throw std::runtime_error("computeFeasibility(): nlopt_create failed for " + algorithm);
@@ -117,6 +117,9 @@ std::vector<double> runGlobal(const FeasibilityModel& model, const std::string& 
   ctx.model = &model;
   std::vector<double> lb = model.lowerBounds(), ub = model.upperBounds();
   lb[0] = ub[0] = 0.0;
+  const int iz = FeasibilityModel::kWaistHeightIndex;
+  lb[iz] = std::max(lb[iz], waist_band.first);
+  ub[iz] = std::min(ub[iz], waist_band.second);
   nlopt_set_lower_bounds(opt, lb.data());
   nlopt_set_upper_bounds(opt, ub.data());
   nlopt_set_max_objective(opt, penalisedObjective, &ctx);
@@ -125,6 +128,7 @@ std::vector<double> runGlobal(const FeasibilityModel& model, const std::string& 
   nlopt_srand(seed);
   std::vector<double> x = model.initialGuess();
   x[0] = 0.0;
+  x[iz] = 0.5 * (lb[iz] + ub[iz]);
   double f = 0;
   nlopt_optimize(opt, x.data(), &f);  // any result code: x is the best point found
   nlopt_destroy(opt);
@@ -167,18 +171,24 @@ Solution runNlopt(const FeasibilityModel& model, const std::string& algorithm,
   return best;
 }
 
-/** Global restarts, each polished; the best certified. */
+/** Global restarts, each polished; the best certified. Restart k searches the k-th of
+ *  global_restarts equal bands of the waist height range (FeasibilityModel::waistHeightRange()):
+ *  the optima for different waist heights are separate basins (a crouched long step or an
+ *  upright short one), and one search over the whole range settles in one of them. */
 Solution solveModel(const FeasibilityModel& model, const FeasibilityOptions& o,
                     unsigned long long seed, long& evaluations) {
   Solution best;
+  const auto [z_lo, z_hi] = model.waistHeightRange();
   for (int k = 0; k < o.global_restarts; ++k) {
-    const unsigned long s = static_cast<unsigned long>(detail::mixSeed(seed + static_cast<unsigned>(k)));
+    const unsigned long s =
+        static_cast<unsigned long>(detail::mixSeed(seed + static_cast<unsigned>(k)));
+    const double band = (z_hi - z_lo) / o.global_restarts;
     const std::vector<double> start =
         runGlobal(model, o.global_algorithm, o.global_evaluations, o.global_population, s,
-                  evaluations);
+                  {z_lo + k * band, z_lo + (k + 1) * band}, evaluations);
     Solution g = certify(model, start);
-    Solution l = runNlopt(model, o.local_algorithm, start, o.local_evaluations, 0,
-                          o.local_xtol_rel, s, evaluations);
+    Solution l = runNlopt(model, o.local_algorithm, start, o.local_evaluations, 0, o.local_xtol_rel,
+                          s, evaluations);
     if (g.h > best.h) best = std::move(g);
     if (l.h > best.h) best = std::move(l);
   }
@@ -186,8 +196,9 @@ Solution solveModel(const FeasibilityModel& model, const FeasibilityOptions& o,
 }
 
 unsigned long long depthSeed(unsigned seed, double depth) {
-  return detail::mixSeed(static_cast<unsigned long long>(seed) ^
-                         detail::mixSeed(static_cast<unsigned long long>(std::llround(depth * 1e6))));
+  return detail::mixSeed(
+      static_cast<unsigned long long>(seed) ^
+      detail::mixSeed(static_cast<unsigned long long>(std::llround(depth * 1e6))));
 }
 
 /** The row of a certified solution of the integrated model. */
@@ -237,8 +248,7 @@ struct DepthResult {
   Solution solution;
 };
 
-DepthResult solveDepth(const SagittalRobotModel& robot, const FeasibilityOptions& o,
-                       double depth) {
+DepthResult solveDepth(const SagittalRobotModel& robot, const FeasibilityOptions& o, double depth) {
   DepthResult out;
   long evaluations = 0;
   const unsigned long long seed = depthSeed(o.seed, depth);
@@ -277,9 +287,12 @@ std::vector<double> FeasibilityOptions::defaultDepths() {
 
 const char* toString(SnapshotSupport support) {
   switch (support) {
-    case SnapshotSupport::Rear: return "rear";
-    case SnapshotSupport::Front: return "front";
-    case SnapshotSupport::Both: return "both";
+    case SnapshotSupport::Rear:
+      return "rear";
+    case SnapshotSupport::Front:
+      return "front";
+    case SnapshotSupport::Both:
+      return "both";
   }
   return "?";
 }
@@ -387,10 +400,9 @@ FeasibilityTable computeFeasibility(const RobotModel& model, const RobotProfile&
     Solution best = certify(m, mapped);
     long evaluations = 0;
     if (best.certified) {
-      Solution polished = runNlopt(m, options.local_algorithm, best.x, options.local_evaluations,
-                                   0, options.local_xtol_rel,
-                                   static_cast<unsigned long>(depthSeed(options.seed, options.depths[i])),
-                                   evaluations);
+      Solution polished = runNlopt(
+          m, options.local_algorithm, best.x, options.local_evaluations, 0, options.local_xtol_rel,
+          static_cast<unsigned long>(depthSeed(options.seed, options.depths[i])), evaluations);
       if (polished.h > best.h) best = std::move(polished);
     }
     if (!(best.h > shallow.row.h_max)) continue;

@@ -2,22 +2,17 @@
 // read with field-path error messages and written atomically.
 #include <clearstep/planner/plan_io.h>
 
+#include <clearstep/geometry/atomic_file.h>
+
 #include "format_number.h"
 
 #include <nlohmann/json.hpp>
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
-#include <cerrno>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
-#include <random>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -235,6 +230,8 @@ class PathTracker : public nlohmann::json_sax<json> {
 class Reader {
  public:
   explicit Reader(std::string prefix) : prefix_(std::move(prefix)) {}
+  /** "FN(): LABEL: ", the start of every message. */
+  const std::string& prefix() const { return prefix_; }
 
   [[noreturn]] void fail(const std::string& path, const std::string& what) const {
     throw std::invalid_argument(prefix_ + (path.empty() ? "(top level)" : path) + ": " + what);
@@ -329,9 +326,6 @@ class Reader {
     return v.is_null() ? std::string("null") : std::string(v.type_name()) + " " + shortDump(v);
   }
   std::string prefix_;
-
- public:
-  const std::string& prefix() const { return prefix_; }
 };
 
 StepOverParameters readParameters(const Reader& r, const json& j) {
@@ -526,8 +520,6 @@ Plan parse(const std::string& text, const std::string& label, const char* fn,
   return std::move(*plan);
 }
 
-std::string errnoText(int error) { return std::strerror(error); }
-
 }  // namespace
 
 std::string planToJson(const Plan& plan) {
@@ -628,50 +620,7 @@ Plan readPlan(const std::string& path, const PlanReadLimits& limits) {
 
 void writePlan(const Plan& plan, const std::string& path) {
   const std::string text = planToJson(plan);  // throws before any file is touched
-  const std::string prefix = "writePlan(): " + path + ": ";
-  thread_local std::mt19937_64 rng(std::random_device{}() ^
-                                   (static_cast<std::uint64_t>(::getpid()) << 32));
-  std::string tmp;
-  int fd = -1;
-  for (int attempt = 0; attempt < 16 && fd < 0; ++attempt) {
-    std::ostringstream name;
-    name << path << ".tmp-" << std::hex << rng();
-    tmp = name.str();
-    fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-    if (fd < 0 && errno != EEXIST)
-      throw std::runtime_error(prefix + "cannot create the temporary file " + tmp + ": " +
-                               errnoText(errno));
-  }
-  if (fd < 0) throw std::runtime_error(prefix + "cannot create a temporary file beside it");
-  auto abandon = [&](const std::string& what) {
-    const int error = errno;
-    if (fd >= 0) ::close(fd);
-    ::unlink(tmp.c_str());
-    throw std::runtime_error(prefix + what + ": " + errnoText(error));
-  };
-  std::size_t done = 0;
-  while (done < text.size()) {
-    const ssize_t written = ::write(fd, text.data() + done, text.size() - done);
-    if (written < 0) {
-      if (errno == EINTR) continue;
-      abandon("cannot write the temporary file " + tmp);
-    }
-    done += static_cast<std::size_t>(written);
-  }
-  if (::fsync(fd) != 0) abandon("cannot flush the temporary file " + tmp);
-  const int closed = ::close(fd);
-  fd = -1;
-  if (closed != 0) abandon("cannot close the temporary file " + tmp);
-  if (::rename(tmp.c_str(), path.c_str()) != 0)
-    abandon("cannot rename the temporary file " + tmp + " over the target");
-  // Make the rename durable (best effort: a failure here does not undo the write).
-  std::string dir = std::filesystem::path(path).parent_path().string();
-  if (dir.empty()) dir = ".";
-  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dfd >= 0) {
-    ::fsync(dfd);
-    ::close(dfd);
-  }
+  writeFileAtomically(path, text, "writePlan");
 }
 
 }  // namespace clearstep

@@ -13,8 +13,8 @@ namespace clearstep {
 
 namespace {
 
-using detail::Failure;
 using detail::FailKind;
+using detail::Failure;
 using detail::fmt;
 
 constexpr double kPi = 3.14159265358979323846;
@@ -38,17 +38,16 @@ R lookupCall(const char* name, const std::function<R(double)>& f, double x) {
   try {
     return f(x);
   } catch (const std::exception& e) {
-    throw std::runtime_error(std::string("planStepOver(): the feasibility lookup's ") + name +
-                             "(" + detail::num(x) + ") failed: " + e.what());
+    throw std::runtime_error(std::string("planStepOver(): the feasibility lookup's ") + name + "(" +
+                             detail::num(x) + ") failed: " + e.what());
   }
 }
 
 double finiteLookup(const char* name, const std::function<double(double)>& f, double x) {
   const double v = lookupCall(name, f, x);
   if (!std::isfinite(v) || !(v > 0))
-    throw std::runtime_error(std::string("planStepOver(): the feasibility lookup's ") + name +
-                             "(" + detail::num(x) + ") = " + detail::num(v) +
-                             " is not finite and > 0");
+    throw std::runtime_error(std::string("planStepOver(): the feasibility lookup's ") + name + "(" +
+                             detail::num(x) + ") = " + detail::num(v) + " is not finite and > 0");
   return v;
 }
 
@@ -95,13 +94,14 @@ void validateStepOverOptions(const StepOverOptions& o) {
   if (o.max_sole_angle_iterations < 1)
     bad("max_sole_angle_iterations", o.max_sole_angle_iterations, "must be >= 1");
   nonNegative("ankle_limit_margin", o.ankle_limit_margin);
+  if (!std::isfinite(o.max_sole_angle) || !(o.max_sole_angle > 0) || o.max_sole_angle > 0.5 * kPi)
+    bad("max_sole_angle", o.max_sole_angle, "must be in (0, pi/2]");
   nonNegative("interior.delta_x", o.interior.delta_x);
   nonNegative("interior.delta_z", o.interior.delta_z);
   nonNegative("interior.delta_x_far", o.interior.delta_x_far);
   nonNegative("interior.delta_z_far", o.interior.delta_z_far);
   nonNegative("interior.landing_clamp_margin", o.interior.landing_clamp_margin);
-  if (!std::isfinite(o.waist_travel_scale) || o.waist_travel_scale < 0 ||
-      o.waist_travel_scale > 1)
+  if (!std::isfinite(o.waist_travel_scale) || o.waist_travel_scale < 0 || o.waist_travel_scale > 1)
     bad("waist_travel_scale", o.waist_travel_scale, "must be in [0, 1]");
   nonNegative("min_knee_flexion", o.min_knee_flexion);
   positive("waist_lowering_step", o.waist_lowering_step);
@@ -160,8 +160,8 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
   S.w_max = finiteLookup("w_max", lookup.w_max, h);
   if (S.w_max < w - 1e-9)
     throw std::runtime_error("planStepOver(): the feasibility lookup is inconsistent: w_max(" +
-                             detail::num(h) + ") = " + detail::num(S.w_max) + " m < w = " +
-                             detail::num(w) + " m although h < h_max(w)");
+                             detail::num(h) + ") = " + detail::num(S.w_max) +
+                             " m < w = " + detail::num(w) + " m although h < h_max(w)");
   S.w_max = std::clamp(S.w_max, w, lookup.max_depth);
   S.s_vo1 = finiteLookup("step_length", lookup.step_length, w);
   S.s_vo2 = finiteLookup("step_length", lookup.step_length, S.w_max);
@@ -188,8 +188,9 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
     const double x1 = lookupCall("waist_x_start_phase3", lookup.waist_x_start_phase3, w);
     const double x2 = lookupCall("waist_x_start_phase3", lookup.waist_x_start_phase3, S.w_max);
     if (!std::isfinite(x1) || !std::isfinite(x2))
-      throw std::runtime_error("planStepOver(): the feasibility lookup's waist_x_start_phase3 is "
-                               "not finite");
+      throw std::runtime_error(
+          "planStepOver(): the feasibility lookup's waist_x_start_phase3 is "
+          "not finite");
     back = 0.5 * ((S.s_vo1 - x1) + (S.s_vo2 - x2));
     phase3_rule = "mean of the virtual obstacles' s - x_p'1";
   }
@@ -227,10 +228,10 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
                         " attempts (max_attempts); last failure: " + last_failure);
     if (s_l < s_min - 1e-12)
       return infeasible("step 12: the step length s_l = " + fmt(s_l) +
-                        " m is below the minimum w + d1 + d2 + delta_x + delta'_x = " +
-                        fmt(s_min) + " m; last failure: " + last_failure);
+                        " m is below the minimum w + d1 + d2 + delta_x + delta'_x = " + fmt(s_min) +
+                        " m; last failure: " + last_failure);
     const double x_o = obstacleDistance(s_l, w, r_h, foot);
-    ctx.rect = detail::obstacleRect(x_o, w, h, o.sagittal_clearance);
+    ctx.rect = detail::obstacleRect(x_o, w, h);
     const std::string step_text = "s_l = " + fmt(s_l) + " m, x_o = " + fmt(x_o) + " m";
 
     // Step 11: IK at the two Phase 2 end configurations; lower the waist on failure.
@@ -241,15 +242,19 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
       p4 = Eigen::Vector3d(o.waist_travel_scale * x_p4, motion.rear_y, z);
       p1p = Eigen::Vector3d(s_l - o.waist_travel_scale * back, motion.front_y, z);
       p4p = Eigen::Vector3d(s_l, motion.front_y, z);
-      Failure f = detail::phase2EndCheck(ctx, motion, p4, s_l, "p4", T.phase2_start, detail::kPhase2);
-      if (!f) f = detail::phase2EndCheck(ctx, motion, p1p, s_l, "p'1", T.phase3_start, detail::kPhase3);
+      Failure f =
+          detail::phase2EndCheck(ctx, motion, p4, s_l, "p4", T.phase2_start, detail::kPhase2);
+      if (!f)
+        f = detail::phase2EndCheck(ctx, motion, p1p, s_l, "p'1", T.phase3_start, detail::kPhase3);
       if (!f) break;
       last_failure = f.message;
       const std::string tried = step_text + ", waist z = " + fmt(z) + " m";
       if (f.kind == FailKind::KneeUpper) {
         log.push_back({tried, f.message, "none: the knee is at its upper limit"});
-        return infeasible("step 11: the waist cannot be lowered further (the knee would pass its "
-                          "upper limit); " + f.message);
+        return infeasible(
+            "step 11: the waist cannot be lowered further (the knee would pass its "
+            "upper limit); " +
+            f.message);
       }
       if (z - o.waist_lowering_step < o.min_waist_height) {
         log.push_back({tried, f.message, "none: min_waist_height reached"});
@@ -263,10 +268,10 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
     const std::string tried = step_text + ", waist z = " + fmt(z) + " m";
 
     // Steps 5-10: the swing feet and the waist of the single-support phases.
-    detail::SwingInputs in1{&front_leg, motion.front_y, p1, p4, T.phase1_start,
-                            o.durations.phase1, x_o, s_l, r_h};
-    detail::SwingInputs in3{&rear_leg, motion.rear_y, p1p, p4p, T.phase3_start,
-                            o.durations.phase3, x_o, s_l, r_h};
+    detail::SwingInputs in1{
+        &front_leg, motion.front_y, p1, p4, T.phase1_start, o.durations.phase1, x_o, s_l, r_h};
+    detail::SwingInputs in3{&rear_leg,          motion.rear_y, p1p, p4p, T.phase3_start,
+                            o.durations.phase3, x_o,           s_l, r_h};
     const detail::SwingPlan front = detail::planSwing(ctx, obstacle, in1);
     const detail::SwingPlan rear = front.ok ? detail::planSwing(ctx, obstacle, in3) : front;
     if (!front.ok || !rear.ok) {
@@ -281,8 +286,8 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
     motion.waist[detail::kApproach] = makeP0WaistTrajectory(
         p_stand, raisedMidpoint(p_stand, p1, 0.0), p1, T.approach_start, o.durations.approach);
     motion.waist[detail::kPhase1] = front.waist;
-    motion.waist[detail::kPhase2] = makeP0WaistTrajectory(
-        p4, raisedMidpoint(p4, p1p, 0.0), p1p, T.phase2_start, o.durations.phase2, o.p0);
+    motion.waist[detail::kPhase2] = makeP0WaistTrajectory(p4, raisedMidpoint(p4, p1p, 0.0), p1p,
+                                                          T.phase2_start, o.durations.phase2, o.p0);
     motion.waist[detail::kPhase3] = rear.waist;
     const Eigen::Vector3d p_end = p_stand + Eigen::Vector3d(s_l, 0.0, 0.0);
     motion.waist[detail::kSettle] = makeP0WaistTrajectory(
@@ -329,8 +334,8 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
     }
     if (f) {
       last_failure = f.message;
-      log.push_back({tried + (raise > 0 ? ", p0 raised " + fmt(raise) + " m" : ""),
-                     f.message, "s_l -= " + fmt(o.step_reduction) + " m"});
+      log.push_back({tried + (raise > 0 ? ", p0 raised " + fmt(raise) + " m" : ""), f.message,
+                     "s_l -= " + fmt(o.step_reduction) + " m"});
       s_l -= o.step_reduction;
       continue;
     }
@@ -354,14 +359,14 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
     S.front_f3_moved = front.f3_clamped || front.f3_moved_back;
     S.rear_f3_moved = rear.f3_clamped || rear.f3_moved_back;
     S.min_com_margin = balance.min_margin;
-    const Rect2 bare = detail::obstacleRect(x_o, w, h, 0.0);
+    const Rect2 bare = detail::obstacleRect(x_o, w, h);
     S.min_sagittal_clearance = std::numeric_limits<double>::infinity();
     S.min_knee_flexion = std::numeric_limits<double>::infinity();
     S.max_joint_speed_ratio = 0;
     for (const detail::Sample& s : samples) {
-      for (const auto& [leg, st] : {std::pair<const detail::LegData*, const detail::LegState*>{
-                                        &front_leg, &s.front},
-                                    {&rear_leg, &s.rear}}) {
+      for (const auto& [leg, st] :
+           {std::pair<const detail::LegData*, const detail::LegState*>{&front_leg, &s.front},
+            {&rear_leg, &s.rear}}) {
         S.min_sagittal_clearance = std::min(
             S.min_sagittal_clearance, detail::legRectDistance(st->posed, bare, o.close_shank_gap));
         S.min_knee_flexion = std::min(S.min_knee_flexion, st->q[detail::kKnee]);
@@ -375,15 +380,15 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
     if (S.front_f3_moved || S.rear_f3_moved)
       notes += "; f3 moved back to keep x(t) monotone / clamped at x4 (" +
                std::string(S.front_f3_moved ? "front" : "") +
-               (S.front_f3_moved && S.rear_f3_moved ? ", " : "") +
-               (S.rear_f3_moved ? "rear" : "") + ")";
-    log.push_back({tried + (S.p0_used ? ", p0 raised " + fmt(S.p0_raise) + " m" : ""),
-                   "all checks passed: min sagittal clearance " + mm(S.min_sagittal_clearance) +
-                       ", min CoM margin " + mm(S.min_com_margin) + ", min knee " +
-                       deg(S.min_knee_flexion) + ", alpha2 " + deg(front.foot.control_points[1].alpha) +
-                       ", alpha3 " + deg(front.foot.control_points[2].alpha) + ", p'1 rule: " +
-                       phase3_rule + notes,
-                   ""});
+               (S.front_f3_moved && S.rear_f3_moved ? ", " : "") + (S.rear_f3_moved ? "rear" : "") +
+               ")";
+    log.push_back(
+        {tried + (S.p0_used ? ", p0 raised " + fmt(S.p0_raise) + " m" : ""),
+         "all checks passed: min sagittal clearance " + mm(S.min_sagittal_clearance) +
+             ", min CoM margin " + mm(S.min_com_margin) + ", min knee " + deg(S.min_knee_flexion) +
+             ", alpha2 " + deg(front.foot.control_points[1].alpha) + ", alpha3 " +
+             deg(front.foot.control_points[2].alpha) + ", p'1 rule: " + phase3_rule + notes,
+         ""});
     S.attempts = static_cast<int>(log.size());
 
     Plan plan = detail::assemblePlan(ctx, motion, samples, balance);
@@ -394,8 +399,10 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
     P.obstacle_distance = x_o;
     P.alpha2 = front.foot.control_points[1].alpha;
     P.alpha3 = front.foot.control_points[2].alpha;
-    for (const SagittalPose& c : front.foot.control_points) P.front_foot.emplace_back(c.x, c.z, c.alpha);
-    for (const SagittalPose& c : rear.foot.control_points) P.rear_foot.emplace_back(c.x, c.z, c.alpha);
+    for (const SagittalPose& c : front.foot.control_points)
+      P.front_foot.emplace_back(c.x, c.z, c.alpha);
+    for (const SagittalPose& c : rear.foot.control_points)
+      P.rear_foot.emplace_back(c.x, c.z, c.alpha);
     P.waist_phase1 = front.waist.control_points;
     P.waist_phase3 = rear.waist.control_points;
     if (S.p0_used) P.p0 = raisedMidpoint(p4, p1p, S.p0_raise);

@@ -34,10 +34,10 @@ StepOverChecks checkStepOverPlan(const Plan& plan, const RobotModel& model,
   if (!std::isfinite(o.sample_period) || !(o.sample_period > 0))
     throw std::invalid_argument("checkStepOverPlan(): sample_period = " + num(o.sample_period) +
                                 " s must be finite and > 0");
-  for (const auto& [name, v] : {std::pair<const char*, double>{"sagittal_clearance",
-                                                               o.sagittal_clearance},
-                                {"floor_tolerance", o.floor_tolerance},
-                                {"balance_margin", o.balance_margin}})
+  for (const auto& [name, v] :
+       {std::pair<const char*, double>{"sagittal_clearance", o.sagittal_clearance},
+        {"floor_tolerance", o.floor_tolerance},
+        {"balance_margin", o.balance_margin}})
     if (!std::isfinite(v) || v < 0)
       throw std::invalid_argument(std::string("checkStepOverPlan(): ") + name + " = " + num(v) +
                                   " must be finite and >= 0");
@@ -52,14 +52,12 @@ StepOverChecks checkStepOverPlan(const Plan& plan, const RobotModel& model,
     map.push_back(model.joints()[static_cast<std::size_t>(*j)].q_index);
   }
   if (static_cast<int>(map.size()) != model.nq())
-    throw std::invalid_argument("checkStepOverPlan(): the plan has " +
-                                std::to_string(map.size()) + " joints; model '" + model.name() +
-                                "' has " + std::to_string(model.nq()));
+    throw std::invalid_argument("checkStepOverPlan(): the plan has " + std::to_string(map.size()) +
+                                " joints; model '" + model.name() + "' has " +
+                                std::to_string(model.nq()));
 
   const Obstacle& obs = *plan.obstacle;
-  const Rect2 grown = detail::obstacleRect(*plan.obstacle_x, obs.depth, obs.height,
-                                           o.sagittal_clearance);
-  const Rect2 bare = detail::obstacleRect(*plan.obstacle_x, obs.depth, obs.height, 0.0);
+  const Rect2 bare = detail::obstacleRect(*plan.obstacle_x, obs.depth, obs.height);
   StepOverChecks out;
   out.min_sagittal_clearance = std::numeric_limits<double>::infinity();
   out.min_com_margin = std::numeric_limits<double>::infinity();
@@ -80,13 +78,13 @@ StepOverChecks checkStepOverPlan(const Plan& plan, const RobotModel& model,
     corners.clear();
     for (const detail::LegData* leg : {&robot.right, &robot.left}) {
       detail::poseLeg(profile, *leg, X_WL, posed);
-      const std::string hit = detail::legHitsRect(posed, grown, o.close_shank_gap);
+      const std::string hit =
+          detail::legHitsObstacle(posed, bare, o.sagittal_clearance, o.close_shank_gap);
       if (!hit.empty()) record(out, t, "sagittal", leg->name + " " + hit, 0.0);
-      out.min_sagittal_clearance =
-          std::min(out.min_sagittal_clearance,
-                   detail::legRectDistance(posed, bare, o.close_shank_gap));
-      const bool stance = s.support == Support::Double ||
-                          (s.support == Support::Right) == (leg == &robot.right);
+      out.min_sagittal_clearance = std::min(
+          out.min_sagittal_clearance, detail::legRectDistance(posed, bare, o.close_shank_gap));
+      const bool stance =
+          s.support == Support::Double || (s.support == Support::Right) == (leg == &robot.right);
       if (stance) {
         detail::soleCorners(robot, X_WL[static_cast<std::size_t>(leg->foot_link)] * leg->X_FS,
                             corners);

@@ -21,29 +21,52 @@ namespace clearstep::detail {
 inline constexpr std::size_t kKnee = 3;
 inline constexpr std::size_t kAnklePitch = 4;
 
+/** The zero-posture geometry of an HRP-2-structure leg for the closed-form IK (as
+ *  geometry/src/leg_ik.cpp derives it on every call). */
+struct FastLegGeometry {
+  bool ok = false;            ///< the chain is analytic and the geometry is set
+  std::array<double, 6> s{};  ///< axis signs
+  Eigen::Vector3d H = Eigen::Vector3d::Zero(), u = Eigen::Vector3d::Zero(),
+                  v = Eigen::Vector3d::Zero(), c_F = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d R_BF0 = Eigen::Matrix3d::Identity();
+  double d = 0;
+  std::array<bool, 6> revolute_limited{};
+};
+
 /** One leg of the robot as the planner uses it. */
 struct LegData {
-  std::string name;             ///< "right" / "left"
+  std::string name;  ///< "right" / "left"
   LegChain chain;
-  std::vector<int> path;        ///< every joint (fixed included) from the waist to the foot link
+  std::vector<int> path;  ///< every joint (fixed included) from the waist to the foot link
   int thigh_link = -1, shank_link = -1, ankle_link = -1, foot_link = -1;
   Eigen::Isometry3d X_FS = Eigen::Isometry3d::Identity();  ///< sole frame in the foot link
   /** Foot link origin in the frame A (ankle point h_f above the sole origin, sole axes):
    *  p_F = a + R c, R the sole orientation. m. */
   Eigen::Vector3d c_AF = Eigen::Vector3d::Zero();
   Eigen::Matrix3d R_SF = Eigen::Matrix3d::Identity();  ///< foot link axes in the sole frame
-  double foot_y = 0;            ///< y of the sole origin when standing, m, world
+  double foot_y = 0;                               ///< y of the sole origin when standing, m, world
+  Eigen::Vector3d p_BH = Eigen::Vector3d::Zero();  ///< hip pitch joint in the waist frame, m
   std::array<double, 6> lower{}, upper{}, speed{};  ///< limits of the chain's joints
   std::array<bool, 6> has_limits{};
+  FastLegGeometry fast;
 };
+
+/** Fills leg.fast when the chain has the HRP-2 structure (leg.chain.analytic). */
+void prepareFastIk(const RobotModel& model, LegData& leg);
+
+/** The closed form of solveLegAnalytic() with the cached geometry: the foot link pose X_BF in
+ *  the base frame; q gets the knee-flexed solution, of the two ankle-roll branches the one with
+ *  the smaller total limit excess (the first on a tie), angles as leg_ik.cpp reports them. false
+ *  when out of reach (no message: call solveLeg() for it). Needs leg.fast.ok. */
+bool fastLegIk(const LegData& leg, const Eigen::Isometry3d& X_BF, std::array<double, 6>& q);
 
 /** Robot data cached by the planner and by the plan checks. */
 struct RobotData {
   const RobotModel* model = nullptr;
   const RobotProfile* profile = nullptr;
   LegData right, left;
-  Eigen::VectorXd q_stand;           ///< standing configuration (model order)
-  Eigen::Isometry3d X_WB_stand;      ///< standing base pose, shifted so the ankles are at x = 0
+  Eigen::VectorXd q_stand;       ///< standing configuration (model order)
+  Eigen::Isometry3d X_WB_stand;  ///< standing base pose, shifted so the ankles are at x = 0
   double ankle_height = 0, toe = 0, heel = 0, sole_width = 0;
 };
 
@@ -63,11 +86,23 @@ struct LegFrames {
 void legFrames(const RobotModel& model, const LegData& leg, const Eigen::Isometry3d& X_WB,
                const std::array<double, 6>& q, LegFrames& out);
 
-/** The foot link pose for an ankle at (x, y, z) with sole angle alpha (toe down > 0). */
+/** The sole orientation: pitch alpha (toe down > 0) about y, then roll beta about the world x:
+ *  R = Rx(beta) Ry(alpha). */
+Eigen::Matrix3d soleRotation(double alpha, double beta);
+/** The foot link pose for an ankle at (x, y, z) with sole angle alpha and roll beta. */
 Eigen::Isometry3d footLinkPose(const LegData& leg, double ankle_height, double x, double y,
-                               double z, double alpha);
+                               double z, double alpha, double beta = 0.0);
 /** The sole frame pose for the same. */
-Eigen::Isometry3d solePose(double ankle_height, double x, double y, double z, double alpha);
+Eigen::Isometry3d solePose(double ankle_height, double x, double y, double z, double alpha,
+                           double beta = 0.0);
+
+/** The swing sole's roll that follows the leg (StepOverOptions::swing_foot_roll): the change
+ *  of the roll of the hip-ankle line in the y-z plane since the ankle was on the floor,
+ *  beta = phi(z) - phi(h_f), phi = atan2(y_ankle - y_hip, z_hip - z_ankle); 0 whenever the ankle
+ *  is at z = h_f. Returns beta and its time derivative from the waist and ankle velocities. */
+void followingRoll(const LegData& leg, double ankle_height, const Eigen::Vector3d& p_WB,
+                   const Eigen::Vector3d& v_WB, double y, double z, double zdot, double& beta,
+                   double& beta_dot);
 
 /** The sagittal outline of one leg posed in the world x-z plane. */
 struct PosedLeg {
@@ -86,9 +121,15 @@ void poseLeg(const RobotProfile& profile, const LegFrames& frames, PosedLeg& out
 void poseLeg(const RobotProfile& profile, const LegData& leg,
              const std::vector<Eigen::Isometry3d>& X_WL, PosedLeg& out);
 
-/** Which part of a posed leg meets the rectangle (exact predicates after a bounding-box test):
- *  "thigh", "shank", "foot", or empty when none does. */
-std::string legHitsRect(const PosedLeg& leg, const Rect2& rect, bool close_shank_gap);
+/** Which part of a posed leg comes closer than `clearance` to the obstacle rectangle `rect`
+ *  (the obstacle itself, on the floor): "thigh", "shank", "foot", or empty when none does. The
+ *  region within `clearance` of the rectangle (above the floor) is the union of the rectangle
+ *  grown by `clearance` in x, the rectangle grown by `clearance` upwards, and the two discs of
+ *  radius `clearance` around the top corners: the two rectangles are decided with the exact
+ *  predicates (after a bounding-box test), the discs by a floating-point distance (and an exact
+ *  point-in-polygon test of the corner). With clearance 0 the test is the exact touching test. */
+std::string legHitsObstacle(const PosedLeg& leg, const Rect2& rect, double clearance,
+                            bool close_shank_gap);
 
 /** Euclidean distance between the posed leg and the rectangle in x-z (0 when they meet), m. */
 double legRectDistance(const PosedLeg& leg, const Rect2& rect, bool close_shank_gap);
@@ -96,8 +137,8 @@ double legRectDistance(const PosedLeg& leg, const Rect2& rect, bool close_shank_
 /** Lowest z of the posed foot triangle, m. */
 double footLowestZ(const PosedLeg& leg);
 
-/** The obstacle's rectangle grown by `clearance` on every side, not below the floor. */
-Rect2 obstacleRect(double x_o, double depth, double height, double clearance);
+/** The obstacle's rectangle [x_o, x_o + depth] x [0, height]. */
+Rect2 obstacleRect(double x_o, double depth, double height);
 
 /** Sole corners (x, y) of a flat sole whose frame is at X_WS. */
 void soleCorners(const RobotData& robot, const Eigen::Isometry3d& X_WS,

@@ -13,11 +13,11 @@ namespace clearstep {
 using detail::num;
 
 void validateFeasibilityLookup(const FeasibilityLookup& lookup) {
-  const char* missing = !lookup.h_max                ? "h_max"
-                        : !lookup.w_max              ? "w_max"
-                        : !lookup.step_length        ? "step_length"
-                        : !lookup.waist_end_phase1   ? "waist_end_phase1"
-                                                     : nullptr;
+  const char* missing = !lookup.h_max              ? "h_max"
+                        : !lookup.w_max            ? "w_max"
+                        : !lookup.step_length      ? "step_length"
+                        : !lookup.waist_end_phase1 ? "waist_end_phase1"
+                                                   : nullptr;
   if (missing)
     throw std::invalid_argument(std::string("validateFeasibilityLookup(): function '") + missing +
                                 "' is empty (source '" + lookup.source + "')");
@@ -25,8 +25,8 @@ void validateFeasibilityLookup(const FeasibilityLookup& lookup) {
       !(lookup.min_depth > 0) || !(lookup.min_depth <= lookup.max_depth))
     throw std::invalid_argument("validateFeasibilityLookup(): depth range [" +
                                 num(lookup.min_depth) + ", " + num(lookup.max_depth) +
-                                "] m must be finite with 0 < min <= max (source '" +
-                                lookup.source + "')");
+                                "] m must be finite with 0 < min <= max (source '" + lookup.source +
+                                "')");
 }
 
 FeasibilityLookup feasibilityLookup(const FeasibilityTable& table) {

@@ -24,9 +24,7 @@ Eigen::Isometry3d translation(const Eigen::Vector3d& p) {
   return X;
 }
 
-std::string at(double t, int part) {
-  return "t = " + fmt(t, 3) + " s (" + partName(part) + ")";
-}
+std::string at(double t, int part) { return "t = " + fmt(t, 3) + " s (" + partName(part) + ")"; }
 
 /** IK of one leg for the ankle pose and waist, with the velocity and the per-instant checks
  *  (reach, limits, knee bound, speed). */
@@ -35,28 +33,51 @@ Failure solveLegAt(const CheckContext& ctx, const LegData& leg, const Eigen::Vec
                    const SagittalPose& vel, double t, int part, LegState& out) {
   const RobotData& robot = *ctx.robot;
   const Eigen::Isometry3d X_WB = translation(p_WB);
+  double beta_dot = 0;
+  out.beta = 0;
+  if (ctx.options->swing_foot_roll)
+    followingRoll(leg, robot.ankle_height, p_WB, v_WB, y, pose.z, vel.z, out.beta, beta_dot);
   const Eigen::Isometry3d X_WF =
-      footLinkPose(leg, robot.ankle_height, pose.x, y, pose.z, pose.alpha);
+      footLinkPose(leg, robot.ankle_height, pose.x, y, pose.z, pose.alpha, out.beta);
   const Eigen::Isometry3d X_BF = X_WB.inverse() * X_WF;
-  const std::vector<double> q0(out.q.begin(), out.q.end());
-  const LegIkResult ik = solveLeg(*robot.model, leg.chain, X_BF, q0);
   Failure f;
   f.t = t;
   f.part = part;
   f.where = leg.name + " leg";
-  if (!ik.reachable) {
+  bool reachable = false;
+  if (leg.fast.ok) {
+    reachable = fastLegIk(leg, X_BF, out.q);
+  } else {
+    const LegIkResult ik =
+        solveLeg(*robot.model, leg.chain, X_BF, std::vector<double>(out.q.begin(), out.q.end()));
+    reachable = ik.reachable;
+    if (reachable)
+      for (std::size_t k = 0; k < 6; ++k) out.q[k] = ik.q[k];
+  }
+  if (!reachable) {
+    const LegIkResult ik =
+        solveLeg(*robot.model, leg.chain, X_BF, std::vector<double>(out.q.begin(), out.q.end()));
     f.kind = FailKind::Ik;
     f.message = "leg IK: the " + leg.name + " leg cannot reach its foot at " + at(t, part) +
                 " (ankle (" + fmt(pose.x) + ", " + fmt(y) + ", " + fmt(pose.z) + ") m, sole " +
                 fmt(pose.alpha * 180 / kPi, 2) + " deg, waist (" + fmt(p_WB.x()) + ", " +
-                fmt(p_WB.y()) + ", " + fmt(p_WB.z()) + ") m): " + ik.message;
+                fmt(p_WB.y()) + ", " + fmt(p_WB.z()) + ") m): " +
+                (ik.reachable ? std::string("out of reach of the closed form") : ik.message);
     return f;
   }
-  for (std::size_t k = 0; k < 6; ++k) out.q[k] = ik.q[k];
-  if (!ik.within_limits) {
-    f.kind = out.q[kKnee] > leg.upper[kKnee] ? FailKind::KneeUpper : FailKind::Ik;
+  std::string beyond;
+  for (std::size_t k = 0; k < 6; ++k) {
+    if (!leg.has_limits[k] || (out.q[k] >= leg.lower[k] && out.q[k] <= leg.upper[k])) continue;
+    const Joint& j = robot.model->joints()[static_cast<std::size_t>(leg.chain.joints[k])];
+    beyond += (beyond.empty() ? "'" : "; '") + j.name + "' q = " + fmt(out.q[k], 6) + " rad " +
+              (out.q[k] < leg.lower[k] ? "below " + fmt(leg.lower[k], 6)
+                                       : "above " + fmt(leg.upper[k], 6));
+    if (k == kKnee && out.q[k] > leg.upper[k]) f.kind = FailKind::KneeUpper;
+  }
+  if (!beyond.empty()) {
+    if (f.kind == FailKind::None) f.kind = FailKind::Ik;
     f.message = "leg IK: the " + leg.name + " leg is outside its joint limits at " + at(t, part) +
-                ": " + ik.message;
+                ": " + beyond;
     return f;
   }
   if (out.q[kKnee] < ctx.min_knee) {
@@ -67,9 +88,20 @@ Failure solveLegAt(const CheckContext& ctx, const LegData& leg, const Eigen::Vec
     return f;
   }
   legFrames(*robot.model, leg, X_WB, out.q, out.frames);
+  const double e_p = (out.frames.X_WFoot.translation() - X_WF.translation()).norm();
+  const double e_R = (out.frames.X_WFoot.linear() - X_WF.linear()).norm();
+  if (!(e_p <= 1e-8 && e_R <= 1e-8)) {  // fail closed, as solveLegAnalytic() does
+    f.kind = FailKind::Ik;
+    f.message = "leg IK: the " + leg.name + " leg's closed-form solution misses its target by " +
+                fmt(e_p, 12) + " m at " + at(t, part);
+    return f;
+  }
   // Foot link origin velocity and angular velocity, from the ankle's polynomial derivatives.
-  const Eigen::Vector3d w_F(0.0, vel.alpha, 0.0);
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(pose.alpha, Eigen::Vector3d::UnitY()).matrix();
+  // R = Rx(beta) Ry(alpha): w = beta' x + Rx(beta) alpha' y.
+  const Eigen::Vector3d w_F =
+      beta_dot * Eigen::Vector3d::UnitX() +
+      Eigen::AngleAxisd(out.beta, Eigen::Vector3d::UnitX()) * Eigen::Vector3d(0.0, vel.alpha, 0.0);
+  const Eigen::Matrix3d R = soleRotation(pose.alpha, out.beta);
   const Eigen::Vector3d v_F = Eigen::Vector3d(vel.x, 0.0, vel.z) + w_F.cross(R * leg.c_AF);
   Eigen::Matrix<double, 6, 1> rhs;
   rhs << v_F - v_WB, w_F;
@@ -82,8 +114,7 @@ Failure solveLegAt(const CheckContext& ctx, const LegData& leg, const Eigen::Vec
       return f;
     }
     if (leg.speed[k] > 0 && std::abs(out.qdot[k]) > leg.speed[k]) {
-      const Joint& j =
-          robot.model->joints()[static_cast<std::size_t>(leg.chain.joints[k])];
+      const Joint& j = robot.model->joints()[static_cast<std::size_t>(leg.chain.joints[k])];
       f.kind = FailKind::Speed;
       f.message = "joint speed: '" + j.name + "' moves at " + fmt(out.qdot[k], 3) +
                   " rad/s, beyond its limit " + fmt(leg.speed[k], 3) + " rad/s at " + at(t, part);
@@ -94,58 +125,36 @@ Failure solveLegAt(const CheckContext& ctx, const LegData& leg, const Eigen::Vec
   return {};
 }
 
-double speedRatio(const LegData& leg, const LegState& s) {
-  double r = 0;
-  for (std::size_t k = 0; k < 6; ++k)
-    if (leg.speed[k] > 0) r = std::max(r, std::abs(s.qdot[k]) / leg.speed[k]);
-  return r;
-}
-
-/** The sole angle at which the ankle pitch of `leg` equals `target` (rad) with the ankle at
- *  (x, y, z) and the waist at p: Newton on alpha (the ankle pitch moves about one for one with
- *  the sole angle when the ankle point is fixed). */
+/** Step 7: the sole angle allowed by an ankle pitch limit, from the shank orientation: with the
+ *  ankle at (x, y, z) and the waist at p, the leg IK (sole at alpha0) gives the shank link's
+ *  pitch theta in the world x-z plane (toe-down positive, like alpha); the sole angle at which
+ *  the ankle pitch reaches `limit` is theta + limit (exact in the sagittal plane, where the foot
+ *  pitch is the shank pitch plus the ankle pitch; the IK at every waypoint checks the 3D leg). */
 bool soleAngleForAnkle(const CheckContext& ctx, const LegData& leg, const Eigen::Vector3d& p,
-                       double x, double y, double z, double target, double alpha0, double& alpha,
+                       double x, double y, double z, double limit, double alpha0, double& alpha,
                        std::string& message) {
   const RobotData& robot = *ctx.robot;
-  const Eigen::Isometry3d X_BW = translation(-p);
-  std::vector<double> q0(6, 0.0);
-  auto ankle = [&](double a, bool& ok) {
-    const LegIkResult ik = solveLeg(*robot.model, leg.chain,
-                                    X_BW * footLinkPose(leg, robot.ankle_height, x, y, z, a), q0);
-    ok = ik.reachable;
-    if (!ok) message = ik.message;
-    return ok ? ik.q[kAnklePitch] : 0.0;
-  };
-  bool ok = true;
-  alpha = alpha0;
-  double f = ankle(alpha, ok) - target;
-  if (!ok) return false;
-  const double h = 1e-5;
-  double slope = (ankle(alpha + h, ok) - target - f) / h;
-  if (!ok) return false;
-  for (int i = 0; i < 50 && std::abs(f) > 1e-11; ++i) {
-    if (!(std::abs(slope) > 1e-6)) {
-      message = "the ankle pitch does not change with the sole angle (slope " + fmt(slope, 9) + ")";
+  const Eigen::Isometry3d X_WB = translation(p);
+  double beta = 0, beta_dot = 0;
+  if (ctx.options->swing_foot_roll)
+    followingRoll(leg, robot.ankle_height, p, Eigen::Vector3d::Zero(), y, z, 0.0, beta, beta_dot);
+  const Eigen::Isometry3d X_BF =
+      X_WB.inverse() * footLinkPose(leg, robot.ankle_height, x, y, z, alpha0, beta);
+  std::array<double, 6> q{};
+  bool reachable = leg.fast.ok && fastLegIk(leg, X_BF, q);
+  if (!reachable) {
+    const LegIkResult ik = solveLeg(*robot.model, leg.chain, X_BF, std::vector<double>(6, 0.0));
+    reachable = ik.reachable;
+    if (!reachable) {
+      message = "the leg cannot reach the ankle: " + ik.message;
       return false;
     }
-    const double next = alpha - f / slope;
-    if (!std::isfinite(next) || std::abs(next) > kPi) {
-      message = "no sole angle within +-180 deg puts the ankle pitch at " +
-                fmt(target * 180 / kPi, 2) + " deg";
-      return false;
-    }
-    const double fn = ankle(next, ok) - target;
-    if (!ok) return false;
-    if (next != alpha) slope = (fn - f) / (next - alpha);
-    alpha = next;
-    f = fn;
+    for (std::size_t k = 0; k < 6; ++k) q[k] = ik.q[k];
   }
-  if (std::abs(f) > 1e-9) {
-    message = "the sole angle for ankle pitch " + fmt(target * 180 / kPi, 2) +
-              " deg did not converge (residual " + fmt(f, 12) + " rad)";
-    return false;
-  }
+  LegFrames frames;
+  legFrames(*robot.model, leg, X_WB, q, frames);
+  const Eigen::Matrix3d& R = frames.X_WShank.linear();
+  alpha = std::atan2(-R(2, 0), R(0, 0)) + limit;
   return true;
 }
 
@@ -210,15 +219,16 @@ Failure evaluateSample(const CheckContext& ctx, const Motion& m, double t, Sampl
   for (const auto& [leg, state] :
        {std::pair<const LegData*, const LegState*>{m.front_leg, &out.front},
         std::pair<const LegData*, const LegState*>{m.rear_leg, &out.rear}}) {
-    const std::string part = legHitsRect(state->posed, ctx.rect, o.close_shank_gap);
+    const std::string part =
+        legHitsObstacle(state->posed, ctx.rect, o.sagittal_clearance, o.close_shank_gap);
     if (!part.empty()) {
       Failure f;
       f.kind = FailKind::Collision;
       f.t = t;
       f.part = out.part;
       f.where = leg->name + " " + part;
-      f.message = "sagittal collision: " + f.where + " meets the obstacle (grown by " +
-                  fmt(o.sagittal_clearance) + " m) at " + at(t, out.part);
+      f.message = "sagittal collision: " + f.where + " comes within " + fmt(o.sagittal_clearance) +
+                  " m of the obstacle at " + at(t, out.part);
       return f;
     }
     const double low = footLowestZ(state->posed);
@@ -241,10 +251,9 @@ Failure phase2EndCheck(const CheckContext& ctx, const Motion& m, const Eigen::Ve
   const double h_f = ctx.robot->ankle_height;
   LegState s;
   const SagittalPose rest{};
-  for (const auto& [leg, x, y] : {std::tuple<const LegData*, double, double>{m.rear_leg, 0.0,
-                                                                             m.rear_y},
-                                  std::tuple<const LegData*, double, double>{m.front_leg, s_l,
-                                                                             m.front_y}}) {
+  for (const auto& [leg, x, y] :
+       {std::tuple<const LegData*, double, double>{m.rear_leg, 0.0, m.rear_y},
+        std::tuple<const LegData*, double, double>{m.front_leg, s_l, m.front_y}}) {
     const SagittalPose pose{x, h_f, 0.0};
     if (Failure f = solveLegAt(ctx, *leg, p, Eigen::Vector3d::Zero(), y, pose, rest, t, part, s)) {
       f.message = std::string("step 11: with the waist at ") + label + " = (" + fmt(p.x()) + ", " +
@@ -296,7 +305,8 @@ SwingPlan planSwing(const CheckContext& ctx, const Obstacle& obstacle, const Swi
     const std::array<Eigen::Vector2d, 4> poly = {
         Eigen::Vector2d(f1.x, f1.z), Eigen::Vector2d(ip.f2.x, ip.f2.z),
         Eigen::Vector2d(ip.f3.x, ip.f3.z), Eigen::Vector2d(f4.x, f4.z)};
-    const std::array<Eigen::Vector3d, 4> p = equalRatioWaistPoints(in.waist_start, in.waist_end, poly);
+    const std::array<Eigen::Vector3d, 4> p =
+        equalRatioWaistPoints(in.waist_start, in.waist_end, poly);
     std::string why;
     if (!soleAngleForAnkle(ctx, leg, p[1], ip.f2.x, in.foot_y, ip.f2.z, target2, ip.f2.alpha,
                            out.alpha2_limit, why)) {
@@ -310,8 +320,11 @@ SwingPlan planSwing(const CheckContext& ctx, const Obstacle& obstacle, const Swi
                     ") m with the waist at x = " + fmt(p[2].x()) + " m: " + why;
       return out;
     }
-    const double a2 = out.alpha2_limit <= 0 ? in.r_h * out.alpha2_limit : out.alpha2_limit;
-    const double a3 = out.alpha3_limit >= 0 ? in.r_h * out.alpha3_limit : out.alpha3_limit;
+    const double cap = o.max_sole_angle;
+    const double a2 =
+        std::clamp(out.alpha2_limit <= 0 ? in.r_h * out.alpha2_limit : out.alpha2_limit, -cap, cap);
+    const double a3 =
+        std::clamp(out.alpha3_limit >= 0 ? in.r_h * out.alpha3_limit : out.alpha3_limit, -cap, cap);
     if (!(std::abs(a2) < 0.5 * kPi) || !(std::abs(a3) < 0.5 * kPi)) {
       out.message = "step 7: sole angles alpha2 = " + fmt(a2 * 180 / kPi, 2) +
                     " deg, alpha3 = " + fmt(a3 * 180 / kPi, 2) +
@@ -335,30 +348,66 @@ SwingPlan planSwing(const CheckContext& ctx, const Obstacle& obstacle, const Swi
   }
   out.f3_clamped = ip.f3_clamped;
   out.x3_formula = ip.x3_unclamped;
-  std::array<SagittalPose, 4> cp = {f1, ip.f2, ip.f3, f4};
   if (!(ip.f2.x < ip.f3.x)) {
-    out.message = "step 8: f2.x = " + fmt(ip.f2.x) + " m is not before f3.x = " + fmt(ip.f3.x) +
-                  " m";
+    out.message =
+        "step 8: f2.x = " + fmt(ip.f2.x) + " m is not before f3.x = " + fmt(ip.f3.x) + " m";
     return out;
   }
-  FootTrajectory traj = makeFootTrajectory(cp, in.t_start, in.duration, o.foot);
-  if (!monotoneX(traj)) {
-    // Method.md step 8: move x3 back until x(t) is monotone (bisection on x3 in (x2, x3]).
-    double good = ip.f2.x, bad = ip.f3.x;
-    std::array<SagittalPose, 4> trial = cp;
-    trial[2].x = good + 1e-3 * (bad - good);
-    if (!monotoneX(makeFootTrajectory(trial, in.t_start, in.duration, o.foot))) {
-      out.message = "step 8: the fitted x(t) is not monotone even with f3 moved back to f2";
+  // Step 8 with the clamp (decision): f3 is where the heel is delta'_x beyond the far face and
+  // delta'_z above the top. When x3 is clamped to x4 (or moved back below so that x(t) stays
+  // monotone), a toe-down alpha3 would leave the heel behind the far face; alpha3 is then
+  // lowered to the largest angle that keeps the heel delta'_x beyond it (z3 follows from the
+  // same formula), never above the rule's r_h alpha3_max.
+  const FootLever heel = heelLever(foot);
+  const double heel_x = in.x_o + obstacle.depth + o.interior.delta_x_far;
+  auto f3At = [&](double x3) {
+    double a3 = alpha3;
+    const double c = (x3 - heel_x) / heel.length;
+    if (c < 1) a3 = std::min(a3, c <= -1 ? -kPi : heel.angle - std::acos(c));
+    a3 = std::clamp(a3, -o.max_sole_angle, o.max_sole_angle);
+    return SagittalPose{
+        x3, obstacle.height + heel.length * std::sin(heel.angle - a3) + o.interior.delta_z_far, a3};
+  };
+  std::array<SagittalPose, 4> cp = {f1, ip.f2, f3At(ip.f3.x), f4};
+  auto fit = [&](const std::array<SagittalPose, 4>& c) {
+    return makeFootTrajectory(c, in.t_start, in.duration, o.foot);
+  };
+  FootTrajectory traj = fit(cp);
+  for (int round = 0; !monotoneX(traj); ++round) {
+    // Move x3 back until x(t) is monotone: scan down in 2 mm steps for the first monotone x3
+    // (the monotone set need not reach down to x2), then bisect against the last one that is not.
+    if (round == 20) {
+      out.message = "step 8: x(t) did not become monotone after 20 rounds of moving f3 back";
       return out;
     }
-    good = trial[2].x;
-    for (int i = 0; i < 40; ++i) {
-      trial[2].x = 0.5 * (good + bad);
-      (monotoneX(makeFootTrajectory(trial, in.t_start, in.duration, o.foot)) ? good : bad) =
-          trial[2].x;
+    auto monotoneAt = [&](double x3) {
+      std::array<SagittalPose, 4> trial = cp;
+      trial[2] = f3At(x3);
+      return monotoneX(fit(trial));
+    };
+    const double scan = 0.002;
+    double bad = cp[2].x, good = bad;
+    bool found = false;
+    for (double x3 = bad - scan; x3 > ip.f2.x + 1e-6; x3 -= scan) {
+      if (monotoneAt(x3)) {
+        good = x3;
+        found = true;
+        break;
+      }
+      bad = x3;
     }
-    cp[2].x = good;
-    traj = makeFootTrajectory(cp, in.t_start, in.duration, o.foot);
+    if (!found) {
+      out.message =
+          "step 8: the fitted x(t) is not monotone for any x3 between x2 = " + fmt(ip.f2.x) +
+          " m and x3 = " + fmt(cp[2].x) + " m";
+      return out;
+    }
+    for (int i = 0; i < 30; ++i) {
+      const double mid = 0.5 * (good + bad);
+      (monotoneAt(mid) ? good : bad) = mid;
+    }
+    cp[2] = f3At(good);
+    traj = fit(cp);
     out.f3_moved_back = true;
   }
   out.foot = traj;
@@ -417,14 +466,13 @@ BalancePass balancePass(const CheckContext& ctx, const Motion& m,
     const Sample& s = samples[k];
     out.q[k] = q;
     out.com[k] = com;
-    const double margin =
-        polygonMargin(com.head<2>(), polygons[static_cast<std::size_t>(s.part)]);
+    const double margin = polygonMargin(com.head<2>(), polygons[static_cast<std::size_t>(s.part)]);
     out.min_margin = std::min(out.min_margin, margin);
     if (margin < o.balance_margin && !out.failure) {
       out.failure.kind = FailKind::Balance;
       out.failure.t = s.t;
       out.failure.part = s.part;
-      out.failure.where = s.part == kPhase1 ? m.rear_leg->name
+      out.failure.where = s.part == kPhase1   ? m.rear_leg->name
                           : s.part == kPhase3 ? m.front_leg->name
                                               : "double";
       out.failure.message = "balance: the CoM ground projection (" + fmt(com.x()) + ", " +
@@ -524,7 +572,7 @@ Plan assemblePlan(const CheckContext& ctx, const Motion& m, const std::vector<Sa
     for (const Sample& s : samples) {
       const SagittalPose& p = front ? s.front_pose : s.rear_pose;
       track.t.push_back(s.t);
-      track.X_WF.push_back(solePose(h_f, p.x, y, p.z, p.alpha));
+      track.X_WF.push_back(solePose(h_f, p.x, y, p.z, p.alpha, front ? s.front.beta : s.rear.beta));
     }
     plan.targets.push_back(std::move(track));
   }

@@ -22,9 +22,9 @@ const char* partName(int part);
 /** The planned lower-body motion. */
 struct Motion {
   PhaseTimes times;
-  FootTrajectory front, rear;               ///< swing feet of Phases 1 and 3 (held outside)
+  FootTrajectory front, rear;                 ///< swing feet of Phases 1 and 3 (held outside)
   std::array<WaistTrajectory, kParts> waist;  ///< p_WB(t) of each part
-  double front_y = 0, rear_y = 0;           ///< m
+  double front_y = 0, rear_y = 0;             ///< m
   const LegData* front_leg = nullptr;
   const LegData* rear_leg = nullptr;
   /** The part containing t (the later one at a boundary). */
@@ -34,6 +34,7 @@ struct Motion {
 /** One leg at one instant: joint positions and velocities (chain order) and link frames. */
 struct LegState {
   std::array<double, 6> q{}, qdot{};
+  double beta = 0;  ///< sole roll (StepOverOptions::swing_foot_roll), rad
   LegFrames frames;
   PosedLeg posed;
 };
@@ -63,8 +64,8 @@ struct Failure {
 struct CheckContext {
   const RobotData* robot = nullptr;
   const StepOverOptions* options = nullptr;
-  Rect2 rect;            ///< the obstacle grown by the sagittal clearance
-  double min_knee = 0;   ///< rad
+  Rect2 rect;           ///< the obstacle's rectangle (x-z)
+  double min_knee = 0;  ///< rad
 };
 
 /** Evaluates the motion at t: waist, feet, IK of both legs, joint velocities, and the checks of
@@ -78,28 +79,28 @@ Failure phase2EndCheck(const CheckContext& ctx, const Motion& motion, const Eige
 
 /** Evaluates and checks the waypoints from index `from` on (storing them in samples[i]), then
  *  the extra instants `control_times` (control points; not stored). The first failure, or none. */
-Failure checkMotion(const CheckContext& ctx, const Motion& motion,
-                    const std::vector<double>& times, std::size_t from,
-                    const std::vector<double>& control_times, std::vector<Sample>& samples);
+Failure checkMotion(const CheckContext& ctx, const Motion& motion, const std::vector<double>& times,
+                    std::size_t from, const std::vector<double>& control_times,
+                    std::vector<Sample>& samples);
 
 /** The swing foot of one single-support phase (steps 5-9, with the waist of step 10). */
 struct SwingPlan {
   bool ok = false;
-  std::string message;  ///< why not, when !ok
+  std::string message;                        ///< why not, when !ok
   double alpha2_limit = 0, alpha3_limit = 0;  ///< alpha2_min, alpha3_max of step 7, rad
   int iterations = 0;
-  bool f3_clamped = false;    ///< x3 clamped to x4 - landing_clamp_margin (step 8)
+  bool f3_clamped = false;     ///< x3 clamped to x4 - landing_clamp_margin (step 8)
   bool f3_moved_back = false;  ///< x3 moved further back so that x(t) is monotone
-  double x3_formula = 0;      ///< x3 of the formula, m
+  double x3_formula = 0;       ///< x3 of the formula, m
   FootTrajectory foot;
   WaistTrajectory waist;
 };
 
 struct SwingInputs {
   const LegData* leg = nullptr;
-  double foot_y = 0;                ///< m
+  double foot_y = 0;                       ///< m
   Eigen::Vector3d waist_start, waist_end;  ///< p1 and p4 (or p'1 and p'4), m
-  double t_start = 0, duration = 0;  ///< s
+  double t_start = 0, duration = 0;        ///< s
   double x_o = 0, s_l = 0, r_h = 0;
 };
 
@@ -107,10 +108,10 @@ SwingPlan planSwing(const CheckContext& ctx, const Obstacle& obstacle, const Swi
 
 /** The resolved-momentum pass over the waypoints (step 15) and its balance check. */
 struct BalancePass {
-  Failure failure;                       ///< kind Balance when the CoM leaves the polygon
-  std::vector<Eigen::VectorXd> q;        ///< full configuration per waypoint
-  std::vector<Eigen::Vector3d> com;      ///< p_WCm per waypoint, m
-  double min_margin = 0;                 ///< m
+  Failure failure;                   ///< kind Balance when the CoM leaves the polygon
+  std::vector<Eigen::VectorXd> q;    ///< full configuration per waypoint
+  std::vector<Eigen::Vector3d> com;  ///< p_WCm per waypoint, m
+  double min_margin = 0;             ///< m
 };
 
 BalancePass balancePass(const CheckContext& ctx, const Motion& motion,

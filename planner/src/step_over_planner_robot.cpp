@@ -34,9 +34,9 @@ LegData makeLeg(const RobotModel& model, const RobotProfile& profile, const LegP
   auto link = [&](const std::string& name, const char* role) {
     const auto l = model.findLink(name);
     if (!l || !model.isAncestor(*l, d.foot_link) || !model.isAncestor(d.chain.base_link, *l)) {
-      throw std::invalid_argument("planStepOver(): the " + leg.name + " leg's " + role +
-                                  " link '" + name + "' is not on the chain from '" +
-                                  profile.waist_link + "' to '" + leg.foot_link + "'");
+      throw std::invalid_argument("planStepOver(): the " + leg.name + " leg's " + role + " link '" +
+                                  name + "' is not on the chain from '" + profile.waist_link +
+                                  "' to '" + leg.foot_link + "'");
     }
     return *l;
   };
@@ -50,15 +50,24 @@ LegData makeLeg(const RobotModel& model, const RobotProfile& profile, const LegP
   }
   std::reverse(d.path.begin(), d.path.end());
   d.X_FS = leg.X_FS;
+  {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    for (int ji : d.path) {
+      X = X * jointAt(model, ji).X_PJ;
+      if (ji == d.chain.joints[2]) break;
+    }
+    d.p_BH = X.translation();
+  }
   for (std::size_t k = 0; k < 6; ++k) {
     const Joint& j = jointAt(model, d.chain.joints[k]);
     d.has_limits[k] = j.limits.has_position_limits;
-    d.lower[k] = j.limits.has_position_limits ? j.limits.lower
-                                              : -std::numeric_limits<double>::infinity();
-    d.upper[k] = j.limits.has_position_limits ? j.limits.upper
-                                              : std::numeric_limits<double>::infinity();
+    d.lower[k] =
+        j.limits.has_position_limits ? j.limits.lower : -std::numeric_limits<double>::infinity();
+    d.upper[k] =
+        j.limits.has_position_limits ? j.limits.upper : std::numeric_limits<double>::infinity();
     d.speed[k] = j.limits.velocity;
   }
+  prepareFastIk(model, d);
   return d;
 }
 
@@ -185,16 +194,35 @@ void legFrames(const RobotModel& model, const LegData& leg, const Eigen::Isometr
   }
 }
 
-Eigen::Isometry3d solePose(double ankle_height, double x, double y, double z, double alpha) {
+Eigen::Matrix3d soleRotation(double alpha, double beta) {
+  if (beta == 0.0) return Eigen::AngleAxisd(alpha, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  return (Eigen::AngleAxisd(beta, Eigen::Vector3d::UnitX()) *
+          Eigen::AngleAxisd(alpha, Eigen::Vector3d::UnitY()))
+      .toRotationMatrix();
+}
+
+Eigen::Isometry3d solePose(double ankle_height, double x, double y, double z, double alpha,
+                           double beta) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = Eigen::AngleAxisd(alpha, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  X.linear() = soleRotation(alpha, beta);
   X.translation() = Eigen::Vector3d(x, y, z) - X.linear() * Eigen::Vector3d(0, 0, ankle_height);
   return X;
 }
 
 Eigen::Isometry3d footLinkPose(const LegData& leg, double ankle_height, double x, double y,
-                               double z, double alpha) {
-  return solePose(ankle_height, x, y, z, alpha) * leg.X_FS.inverse();
+                               double z, double alpha, double beta) {
+  return solePose(ankle_height, x, y, z, alpha, beta) * leg.X_FS.inverse();
+}
+
+void followingRoll(const LegData& leg, double ankle_height, const Eigen::Vector3d& p_WB,
+                   const Eigen::Vector3d& v_WB, double y, double z, double zdot, double& beta,
+                   double& beta_dot) {
+  const double a = y - (p_WB.y() + leg.p_BH.y());
+  const double b = p_WB.z() + leg.p_BH.z() - z;
+  const double bg = p_WB.z() + leg.p_BH.z() - ankle_height;
+  const double adot = -v_WB.y(), bdot = v_WB.z() - zdot, bgdot = v_WB.z();
+  beta = std::atan2(a, b) - std::atan2(a, bg);
+  beta_dot = (b * adot - a * bdot) / (a * a + b * b) - (bg * adot - a * bgdot) / (a * a + bg * bg);
 }
 
 void poseLeg(const RobotProfile& profile, const LegFrames& f, PosedLeg& out) {
@@ -219,7 +247,10 @@ void poseLeg(const RobotProfile& profile, const LegData& leg,
   poseLeg(profile, f, out);
 }
 
-std::string legHitsRect(const PosedLeg& leg, const Rect2& rect, bool close_shank_gap) {
+namespace {
+
+/** Which part meets the closed rectangle r (bounding box, then exact predicates). */
+std::string partHitsRect(const PosedLeg& leg, const Rect2& rect, bool close_shank_gap) {
   if (!boxesDisjoint(leg.thigh, rect) &&
       segmentIntersectsRect(leg.thigh[0], leg.thigh[1], rect, Arithmetic::Exact))
     return "thigh";
@@ -235,8 +266,57 @@ std::string legHitsRect(const PosedLeg& leg, const Rect2& rect, bool close_shank
   return {};
 }
 
+template <class Points>
+double outlinePointDistance(const Points& pts, const Point2& c, bool closed) {
+  const std::size_t n = pts.size();
+  double d = (pts[0] - c).norm();
+  const std::size_t edges = closed ? n : n - 1;
+  for (std::size_t i = 0; i < edges; ++i)
+    d = std::min(d, pointSegmentDistance(c, pts[i], pts[(i + 1) % n]));
+  return d;
+}
+
+/** Which part comes within `clearance` of the corner point c (or contains it). */
+std::string partNearPoint(const PosedLeg& leg, const Point2& c, double clearance,
+                          bool close_shank_gap) {
+  if (outlinePointDistance(leg.thigh, c, false) < clearance) return "thigh";
+  if (outlinePointDistance(leg.shank, c, true) < clearance ||
+      pointInPolygon(c, leg.shank, Arithmetic::Exact))
+    return "shank";
+  if (close_shank_gap && outlinePointDistance(leg.gap, c, false) < clearance) return "shank";
+  const std::vector<Point2> foot(leg.foot.begin(), leg.foot.end());
+  if (outlinePointDistance(leg.foot, c, true) < clearance ||
+      pointInPolygon(c, foot, Arithmetic::Exact))
+    return "foot";
+  return {};
+}
+
+}  // namespace
+
+std::string legHitsObstacle(const PosedLeg& leg, const Rect2& rect, double clearance,
+                            bool close_shank_gap) {
+  if (clearance <= 0) return partHitsRect(leg, rect, close_shank_gap);
+  Rect2 wide = rect, tall = rect;
+  wide.x_min -= clearance;
+  wide.x_max += clearance;
+  tall.z_max += clearance;
+  std::string hit = partHitsRect(leg, wide, close_shank_gap);
+  if (hit.empty()) hit = partHitsRect(leg, tall, close_shank_gap);
+  if (!hit.empty()) return hit;
+  // The corner discs matter only when the leg is near them.
+  for (const Point2& c : {Point2(rect.x_min, rect.z_max), Point2(rect.x_max, rect.z_max)}) {
+    Rect2 box{c.x() - clearance, c.y() - clearance, c.x() + clearance, c.y() + clearance};
+    if (boxesDisjoint(leg.thigh, box) && boxesDisjoint(leg.shank, box) &&
+        boxesDisjoint(leg.gap, box) && boxesDisjoint(leg.foot, box))
+      continue;
+    hit = partNearPoint(leg, c, clearance, close_shank_gap);
+    if (!hit.empty()) return hit;
+  }
+  return {};
+}
+
 double legRectDistance(const PosedLeg& leg, const Rect2& rect, bool close_shank_gap) {
-  if (!legHitsRect(leg, rect, close_shank_gap).empty()) return 0.0;
+  if (!partHitsRect(leg, rect, close_shank_gap).empty()) return 0.0;
   double d = outlineRectDistance(leg.thigh, rect, false);
   d = std::min(d, outlineRectDistance(leg.shank, rect, true));
   if (close_shank_gap) d = std::min(d, outlineRectDistance(leg.gap, rect, false));
@@ -247,12 +327,12 @@ double footLowestZ(const PosedLeg& leg) {
   return std::min({leg.foot[0].y(), leg.foot[1].y(), leg.foot[2].y()});
 }
 
-Rect2 obstacleRect(double x_o, double depth, double height, double clearance) {
+Rect2 obstacleRect(double x_o, double depth, double height) {
   Rect2 r;
-  r.x_min = x_o - clearance;
-  r.x_max = x_o + depth + clearance;
+  r.x_min = x_o;
+  r.x_max = x_o + depth;
   r.z_min = 0.0;
-  r.z_max = height + clearance;
+  r.z_max = height;
   return r;
 }
 

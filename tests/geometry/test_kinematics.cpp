@@ -42,8 +42,7 @@ Joint joint(const std::string& name, JointType type, int parent, int child,
 // tool link and a prismatic slider along x on the base; listed out of order on purpose.
 RobotModel testArm() {
   std::vector<Link> links{massLink("tool", 0.5, {0, 0, 0}), massLink("base", 2.0, {0.1, 0, 0}),
-                          massLink("upper", 1.0, {0, 0, -0.5}),
-                          massLink("fore", 1.5, {0, 0, -0.3}),
+                          massLink("upper", 1.0, {0, 0, -0.5}), massLink("fore", 1.5, {0, 0, -0.3}),
                           massLink("slider", 0.7, {0, 0.2, 0})};
   std::vector<Joint> joints{
       joint("fix", JointType::Fixed, 3, 0, {0, 0, -0.3}, Eigen::Vector3d::UnitX()),
@@ -70,14 +69,17 @@ TEST(RobotModel, TopologicalOrderAndIndices) {
 }
 
 TEST(RobotModel, RejectsBadTrees) {
-  auto links = [] { return std::vector<Link>{massLink("a", 1, {0, 0, 0}), massLink("b", 1, {0, 0, 0})}; };
+  auto links = [] {
+    return std::vector<Link>{massLink("a", 1, {0, 0, 0}), massLink("b", 1, {0, 0, 0})};
+  };
   EXPECT_THROW(RobotModel("r", links(),
                           {joint("ab", JointType::Fixed, 0, 1, {0, 0, 0}, {1, 0, 0}),
                            joint("ba", JointType::Fixed, 1, 0, {0, 0, 0}, {1, 0, 0})}),
                std::invalid_argument);
   EXPECT_THROW(RobotModel("r", links(), {}), std::invalid_argument);  // two roots
-  EXPECT_THROW(RobotModel("r", links(), {joint("j", JointType::Revolute, 0, 1, {0, 0, 0}, {0, 0, 2})}),
-               std::invalid_argument);  // non-unit axis
+  EXPECT_THROW(
+      RobotModel("r", links(), {joint("j", JointType::Revolute, 0, 1, {0, 0, 0}, {0, 0, 2})}),
+      std::invalid_argument);  // non-unit axis
   Joint nan = joint("j", JointType::Revolute, 0, 1, {0, NAN, 0}, {0, 0, 1});
   EXPECT_THROW(RobotModel("r", links(), {nan}), std::invalid_argument);
   auto neg = links();
@@ -101,12 +103,14 @@ TEST(Kinematics, PlanarArmClosedForm) {
                              3 - 0.5 * std::cos(a) - 0.3 * std::cos(a + b));
   EXPECT_LT((X[static_cast<std::size_t>(m.linkIndex("tool"))].translation() - tool).norm(), 1e-14);
   EXPECT_LT((X[static_cast<std::size_t>(m.linkIndex("slider"))].translation() -
-             Eigen::Vector3d(1 + s, 2, 3.1)).norm(), 1e-14);
+             Eigen::Vector3d(1 + s, 2, 3.1))
+                .norm(),
+            1e-14);
   // CoM: weighted mean of the closed-form mass points.
   const Eigen::Vector3d elbow(1 - 0.5 * std::sin(a), 2, 3 - 0.5 * std::cos(a));
-  const Eigen::Vector3d com =
-      (2.0 * Eigen::Vector3d(1.1, 2, 3) + 1.0 * elbow + 1.5 * tool + 0.5 * tool +
-       0.7 * Eigen::Vector3d(1 + s, 2.2, 3.1)) / 5.7;
+  const Eigen::Vector3d com = (2.0 * Eigen::Vector3d(1.1, 2, 3) + 1.0 * elbow + 1.5 * tool +
+                               0.5 * tool + 0.7 * Eigen::Vector3d(1 + s, 2.2, 3.1)) /
+                              5.7;
   EXPECT_LT((centerOfMass(m, X) - com).norm(), 1e-14);
 }
 
@@ -123,7 +127,9 @@ TEST(Kinematics, RejectsBadConfiguration) {
 void step(Eigen::Isometry3d& X_WB, Eigen::VectorXd& q, const Eigen::VectorXd& v, double h) {
   const Eigen::Vector3d dw = v.segment<3>(3) * h;
   X_WB.translation() += v.head<3>() * h;
-  if (dw.norm() > 0) X_WB.linear() = Eigen::AngleAxisd(dw.norm(), dw.normalized()).toRotationMatrix() * X_WB.linear();
+  if (dw.norm() > 0)
+    X_WB.linear() =
+        Eigen::AngleAxisd(dw.norm(), dw.normalized()).toRotationMatrix() * X_WB.linear();
   q += v.tail(q.size()) * h;
 }
 
@@ -133,7 +139,9 @@ void expectJacobiansMatchFiniteDifferences(const RobotModel& m, std::mt19937& rn
     Eigen::VectorXd q(m.nq());
     for (int i = 0; i < m.nq(); ++i) q[i] = u(rng);
     Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
-    X_WB.linear() = Eigen::AngleAxisd(2 * u(rng), Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized()).toRotationMatrix();
+    X_WB.linear() =
+        Eigen::AngleAxisd(2 * u(rng), Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized())
+            .toRotationMatrix();
     X_WB.translation() << u(rng), u(rng), u(rng);
     Eigen::VectorXd v(6 + m.nq());
     for (Eigen::Index i = 0; i < v.size(); ++i) v[i] = u(rng);
@@ -142,7 +150,8 @@ void expectJacobiansMatchFiniteDifferences(const RobotModel& m, std::mt19937& rn
       Eigen::Isometry3d X = X_WB;
       Eigen::VectorXd qq = q;
       step(X, qq, v, s);
-      return std::make_pair(forwardKinematics(m, X, qq), centerOfMass(m, forwardKinematics(m, X, qq)));
+      return std::make_pair(forwardKinematics(m, X, qq),
+                            centerOfMass(m, forwardKinematics(m, X, qq)));
     };
     const auto plus = fk_at(h), minus = fk_at(-h);
     for (std::size_t l = 0; l < m.links().size(); ++l) {
@@ -190,10 +199,12 @@ TEST_F(Hrp2, HalfSittingSolesFlatOnTheFloor) {
   EXPECT_NEAR(X_WB.translation().z(), 0.648702, 1e-6);
   const auto X = forwardKinematics(m, X_WB, standingConfiguration(*profile_, m));
   for (const LegProfile* leg : {&profile_->right_leg, &profile_->left_leg}) {
-    const Eigen::Isometry3d X_WS = X[static_cast<std::size_t>(m.linkIndex(leg->foot_link))] * leg->X_FS;
+    const Eigen::Isometry3d X_WS =
+        X[static_cast<std::size_t>(m.linkIndex(leg->foot_link))] * leg->X_FS;
     EXPECT_NEAR(X_WS.translation().z(), 0.0, 1e-9) << leg->name;
     // Ahead of the hip by 0.3 sin 26° − 0.3 sin 24° (the thigh leans more than the shank).
-    EXPECT_NEAR(X_WS.translation().x(), 0.3 * std::sin(26 * M_PI / 180) - 0.3 * std::sin(24 * M_PI / 180), 1e-12)
+    EXPECT_NEAR(X_WS.translation().x(),
+                0.3 * std::sin(26 * M_PI / 180) - 0.3 * std::sin(24 * M_PI / 180), 1e-12)
         << leg->name;
     EXPECT_NEAR(std::abs(X_WS.translation().y()), 0.095, 1e-9) << leg->name;
     EXPECT_EQ(X_WS.translation().y() < 0, leg->name == "right") << leg->name;
@@ -218,7 +229,8 @@ TEST_F(Hrp2, JacobiansMatchFiniteDifferences) {
 }
 
 TEST_F(Hrp2, ZeroPostureHeightMatchesStatedHeight) {
-  const auto X = forwardKinematics(*model_, Eigen::Isometry3d::Identity(), model_->zeroConfiguration());
+  const auto X =
+      forwardKinematics(*model_, Eigen::Isometry3d::Identity(), model_->zeroConfiguration());
   const Eigen::AlignedBox3d box = collisionBoundingBox(*model_, X);
   // 1539 mm tall [K04]; our shapes are approximations, allow 3 %.
   EXPECT_NEAR(box.sizes().z(), 1.539, 0.046);

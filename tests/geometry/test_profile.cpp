@@ -69,7 +69,9 @@ TEST_F(Hrp2Profile, ErrorsNameFileFieldAndValue) {
               HasSubstr("field 'schema' is 'clearstep-profile/9'"));
   EXPECT_THAT(with([](auto& d) { d["legs"]["right"]["joints"][3] = "NOPE"; }),
               HasSubstr("legs.right.joints[3]' names joint 'NOPE'"));
-  EXPECT_THAT(with([](auto& d) { std::swap(d["legs"]["left"]["joints"][0], d["legs"]["left"]["joints"][1]); }),
+  EXPECT_THAT(with([](auto& d) {
+                std::swap(d["legs"]["left"]["joints"][0], d["legs"]["left"]["joints"][1]);
+              }),
               HasSubstr("legs.left.joints' must be the moving joints"));
   EXPECT_THAT(with([](auto& d) { d["foot"]["toe_length"] = -0.1; }),
               HasSubstr("field 'foot.toe_length' must be in (0, 10] m, got -0.1"));
@@ -78,7 +80,9 @@ TEST_F(Hrp2Profile, ErrorsNameFileFieldAndValue) {
   EXPECT_THAT(with([](auto& d) { d["robot"] = "HRP3"; }), HasSubstr("URDF robot is 'HRP2'"));
   EXPECT_THAT(with([](auto& d) { d["standing_posture"]["joints_deg"]["RLEG_JOINT3"] = 170.0; }),
               HasSubstr("outside the joint's limits"));
-  EXPECT_THAT(with([](auto& d) { d["sagittal_outline"]["shank"] = nlohmann::json::array({{0, 0}}); }),
+  EXPECT_THAT(with([](auto& d) {
+                d["sagittal_outline"]["shank"] = nlohmann::json::array({{0, 0}});
+              }),
               HasSubstr("sagittal_outline.shank"));
   const std::string e = with([](auto& d) { d["waist_link"] = "RLEG_LINK0"; });
   EXPECT_THAT(e, HasSubstr("p.json"));
@@ -99,7 +103,9 @@ TEST(Hrp4cProfile, LoadsAndItsLegsAreAnalytic) {
   EXPECT_NEAR(X_WB.translation().z(), p.standing_waist_height, 1e-6);
   const auto X = forwardKinematics(m, X_WB, standingConfiguration(p, m));
   for (const LegProfile* leg : {&p.right_leg, &p.left_leg})
-    EXPECT_NEAR((X[static_cast<std::size_t>(m.linkIndex(leg->foot_link))] * leg->X_FS).translation().z(), 0.0, 1e-9);
+    EXPECT_NEAR(
+        (X[static_cast<std::size_t>(m.linkIndex(leg->foot_link))] * leg->X_FS).translation().z(),
+        0.0, 1e-9);
   // The foot meshes rest on the floor: the lowest collision point is within 1 mm of z = 0.
   EXPECT_NEAR(collisionBoundingBox(m, X).min().z(), 0.0, 1e-3);
   const ModelSummary s = summarize(m, &p);

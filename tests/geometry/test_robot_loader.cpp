@@ -15,9 +15,9 @@
 namespace clearstep {
 namespace {
 
-using ::testing::HasSubstr;
 using test::ScratchDir;
 using test::writeFile;
+using ::testing::HasSubstr;
 
 // A COLLADA box with corners (0,0,0) and (a,b,c) written by hand (independent of writeCollada).
 std::string colladaBox(double a, double b, double c, const std::string& up,
@@ -27,8 +27,7 @@ std::string colladaBox(double a, double b, double c, const std::string& up,
     pos += std::to_string((i & 1) ? a : 0.0) + " " + std::to_string((i & 2) ? b : 0.0) + " " +
            std::to_string((i & 4) ? c : 0.0) + " ";
   // 12 triangles over the 8 corners (winding irrelevant for the size checks).
-  const std::string idx =
-      "0 2 1 1 2 3 4 5 6 5 7 6 0 1 4 1 5 4 2 6 3 3 6 7 0 4 2 2 4 6 1 3 5 3 7 5";
+  const std::string idx = "0 2 1 1 2 3 4 5 6 5 7 6 0 1 4 1 5 4 2 6 3 3 6 7 0 4 2 2 4 6 1 3 5 3 7 5";
   return R"(<?xml version="1.0" encoding="utf-8"?>
 <COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
   <asset><unit name="u" meter=")" +
@@ -165,10 +164,10 @@ TEST(RobotLoaderErrors, MissingMeshNamesFileLinkAndUri) {
 
 TEST(RobotLoaderErrors, ZeroAxisNamesJoint) {
   ScratchDir dir("axis");
-  const std::string e = loadError(
-      twoLinks(R"(<joint name="j" type="revolute"><parent link="a"/><child link="b"/>
+  const std::string e =
+      loadError(twoLinks(R"(<joint name="j" type="revolute"><parent link="a"/><child link="b"/>
         <axis xyz="0 0 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>)"),
-      dir);
+                dir);
   EXPECT_THAT(e, HasSubstr("bad.urdf"));
   EXPECT_THAT(e, HasSubstr("joint 'j'"));
   EXPECT_THAT(e, HasSubstr("is zero"));
@@ -176,10 +175,10 @@ TEST(RobotLoaderErrors, ZeroAxisNamesJoint) {
 
 TEST(RobotLoaderErrors, NanOriginNamesJoint) {
   ScratchDir dir("nan");
-  const std::string e = loadError(
-      twoLinks(R"(<joint name="j" type="fixed"><parent link="a"/><child link="b"/>
+  const std::string e =
+      loadError(twoLinks(R"(<joint name="j" type="fixed"><parent link="a"/><child link="b"/>
         <origin xyz="0 nan 0" rpy="0 0 0"/></joint>)"),
-      dir);
+                dir);
   EXPECT_THAT(e, HasSubstr("bad.urdf"));
   // urdfdom refuses "nan" while parsing, or we refuse the parsed value: either way the joint
   // and the offending value are named.
@@ -229,9 +228,8 @@ TEST(RobotLoaderErrors, MeshOutsideRootsIsRefused) {
   ScratchDir dir("escape");
   writeFile(dir.file("outside/box.dae"), colladaBox(0.1, 0.1, 0.1, "Z_UP", "1"));
   writeFile(dir.file("model/r.urdf"), urdfWithMesh("../outside/box.dae"));
-  for (const std::string& uri :
-       {std::string("../outside/box.dae"), dir.file("outside/box.dae"),
-        "file://" + dir.file("outside/box.dae")}) {
+  for (const std::string& uri : {std::string("../outside/box.dae"), dir.file("outside/box.dae"),
+                                 "file://" + dir.file("outside/box.dae")}) {
     writeFile(dir.file("model/r.urdf"), urdfWithMesh(uri));
     try {
       loadRobot(dir.file("model/r.urdf"));
@@ -312,7 +310,8 @@ TEST(Hrp4c, PackageFoundByDirectoryNameWithWarning) {
   const RobotModel m = loadRobot(test::hrp4cDir() + "/urdf/HRP4Cmain.urdf");
   EXPECT_EQ(m.links().size(), 43u);
   bool warned = false;
-  for (const std::string& w : m.warnings()) warned |= w.find("package 'hrp4c_description'") != std::string::npos;
+  for (const std::string& w : m.warnings())
+    warned |= w.find("package 'hrp4c_description'") != std::string::npos;
   EXPECT_TRUE(warned);
 }
 

@@ -15,8 +15,8 @@ class ScratchDir {
  public:
   explicit ScratchDir(const std::string& tag) {
     static std::mt19937_64 rng(std::random_device{}());
-    path_ = std::filesystem::temp_directory_path() /
-            ("clearstep-" + tag + "-" + std::to_string(rng()));
+    path_ =
+        std::filesystem::temp_directory_path() / ("clearstep-" + tag + "-" + std::to_string(rng()));
     std::filesystem::create_directories(path_);
   }
   ~ScratchDir() {
@@ -49,16 +49,16 @@ inline std::string hrp4cDir() {
 /** Skips the test, visibly, when the third-party models folder is absent (a user's machine).
  *  With CLEARSTEP_REQUIRE_SHARED_MODELS=1 in the environment (set by .ci/run) it fails instead,
  *  so CI cannot pass by skipping. */
-#define CLEARSTEP_REQUIRE_SHARED_MODELS()                                                   \
-  do {                                                                                      \
-    if (!std::filesystem::is_directory(::clearstep::test::hrp4cDir())) {                    \
-      const char* required = std::getenv("CLEARSTEP_REQUIRE_SHARED_MODELS");                \
-      if (required && std::string(required) == "1")                                         \
-        FAIL() << "third-party models required but not found at "                           \
-               << ::clearstep::test::hrp4cDir();                                            \
-      GTEST_SKIP() << "SKIPPED: third-party models not found at "                           \
-                   << ::clearstep::test::hrp4cDir() << " (they are present in CI)";         \
-    }                                                                                       \
+#define CLEARSTEP_REQUIRE_SHARED_MODELS()                                                          \
+  do {                                                                                             \
+    if (!std::filesystem::is_directory(::clearstep::test::hrp4cDir())) {                           \
+      const char* required = std::getenv("CLEARSTEP_REQUIRE_SHARED_MODELS");                       \
+      if (required && std::string(required) == "1")                                                \
+        FAIL() << "third-party models required but not found at "                                  \
+               << ::clearstep::test::hrp4cDir();                                                   \
+      GTEST_SKIP() << "SKIPPED: third-party models not found at " << ::clearstep::test::hrp4cDir() \
+                   << " (they are present in CI)";                                                 \
+    }                                                                                              \
   } while (0)
 
 }  // namespace clearstep::test

@@ -93,10 +93,12 @@ detail::PlanModelMap identityMap() {
 }
 
 detail::CertificationResult certifyObstacle(const Plan& plan, const RobotModel& model,
-                                            const Scene& scene, double margin, int depth = 30) {
+                                            const Scene& scene, double margin, int depth = 30,
+                                            double sample_period = 1e-3) {
   const CollisionModel cm = detail::buildCollisionModel(model, scene);
   VerifyOptions opt;
   opt.obstacle_margin_m = margin;
+  opt.sample_period_s = sample_period;  // violations are located to this resolution
   opt.max_bisection_depth = depth;
   std::vector<detail::PairSpec> pairs{
       {CheckKind::Obstacle, 0, 0, margin, {{plan.startTime(), plan.endTime()}}}};
@@ -105,7 +107,8 @@ detail::CertificationResult certifyObstacle(const Plan& plan, const RobotModel& 
 
 Scene wallScene(double x_center, double thickness) {
   Scene s;
-  s.obstacles.push_back({"wall", Eigen::Vector3d(x_center, 0, 0), Eigen::Vector3d(thickness, 2, 2)});
+  s.obstacles.push_back(
+      {"wall", Eigen::Vector3d(x_center, 0, 0), Eigen::Vector3d(thickness, 2, 2)});
   return s;
 }
 
@@ -155,7 +158,9 @@ TEST(CollisionEngine, HullBoundIsTightForConvexBodies) {
     const MeshDistance brute = meshDistance(A.mesh, XA, A.mesh, XB);
     const double h = detail::hullDistanceLowerBound(A, XA, A, XB);
     EXPECT_LE(h, brute.distance + 1e-12);
-    if (!brute.intersecting) EXPECT_GT(h, brute.distance - 1e-6);
+    if (!brute.intersecting) {
+      EXPECT_GT(h, brute.distance - 1e-6);
+    }
   }
 }
 
@@ -213,13 +218,13 @@ TEST(Certification, TunnellingThroughThinWallIsFound) {
   // end. Samples at the plan's ends are both clear; the certified check must find the crossing.
   const RobotModel model = oneBodyRobot(makeBox({0.02, 0.02, 0.02}), Eigen::Vector3d::Zero());
   const Plan plan = linearPlan(0.01, {0.0, 0.0}, {1.0, 0.0});
-  const auto r = certifyObstacle(plan, model, wallScene(0.5, 0.001), 0.01);
+  const auto r = certifyObstacle(plan, model, wallScene(0.5, 0.001), 0.01, 30, 1e-5);
   ASSERT_EQ(r.pairs.size(), 1u);
   EXPECT_TRUE(r.pairs[0].violated);
   ASSERT_FALSE(r.violations.empty());
   // The cube (half width 0.01) comes within the 1 cm margin of the wall's near face at
   // x = 0.4995 - 0.01 - 0.01 = 0.4795 m, i.e. at t = 4.795 ms.
-  EXPECT_NEAR(r.violations.front().t, 0.004795, 0.01 / 1024 + 1e-6);
+  EXPECT_NEAR(r.violations.front().t, 0.004795, 2e-5);
 }
 
 TEST(Certification, ClearMotionIsCertified) {
@@ -235,8 +240,12 @@ TEST(Certification, ClearMotionIsCertified) {
   // 0.3 + 0.01 (cos 0.5 + sin 0.5) from the wall face at 0.4995.
   const double closest = 0.4995 - (0.3 + 0.01 * (std::cos(0.5) + std::sin(0.5)));
   EXPECT_GE(r.pairs[0].certified_lower_bound, 0.01);
-  EXPECT_NEAR(r.pairs[0].min_distance, closest, 2e-3);
-  EXPECT_GE(r.pairs[0].min_distance, closest - 1e-9);
+  EXPECT_LE(r.pairs[0].certified_lower_bound, closest + 1e-9);
+  // Without a mesh query (certified by bounds alone) min_distance is the certified bound.
+  if (r.pairs[0].queries > 0) {
+    EXPECT_GE(r.pairs[0].min_distance, closest - 1e-9);
+  }
+  EXPECT_GE(r.pairs[0].min_distance, r.pairs[0].certified_lower_bound);
 }
 
 TEST(Certification, RotationDominatedGrazeOfACornerIsFound) {
@@ -249,7 +258,8 @@ TEST(Certification, RotationDominatedGrazeOfACornerIsFound) {
   // Rod tip at angle a: (-0.5 sin a, 0, -0.5 cos a) (rotation about +y). At 45 degrees the tip is
   // at (-0.354, 0, -0.354); put a 2 cm box so that the tip penetrates it by 5 mm.
   const double r = 0.5 - 0.005 + 0.01;
-  s.obstacles.push_back({"corner", Eigen::Vector3d(-r * std::sin(M_PI / 4), 0, -r * std::cos(M_PI / 4)),
+  s.obstacles.push_back({"corner",
+                         Eigen::Vector3d(-r * std::sin(M_PI / 4), 0, -r * std::cos(M_PI / 4)),
                          Eigen::Vector3d(0.02, 0.02, 0.02)});
   const auto res = certifyObstacle(plan, model, s, 0.001);
   EXPECT_TRUE(res.pairs[0].violated);

@@ -868,6 +868,35 @@ TEST(SampledSagittal, FakeOracleExercisesAllFourCells) {
   EXPECT_EQ(asked, links);
 }
 
+TEST(SampledSagittal, LiftedFeetClearTheGrownRectangleAtItsTop) {
+  const TestRobot robot = makeTestBiped();
+  // A 20 mm box under the feet, grown to z <= 0.03 m: the soles lifted rigidly by 29.9 mm are
+  // inside the grown rectangle in 2D, lifted by 30.1 mm they are clear. The 3D oracle always
+  // says safe, so the first is a false alarm of both feet, the second all safe.
+  Scene scene;
+  scene.obstacles.push_back(box(standingAnkleX() - 0.05, 0.1, 0.02));
+  const Eigen::VectorXd stand = standingConfiguration(robot.profile, robot.model);
+  for (double lift : {0.0299, 0.0301}) {
+    const Plan plan = planFromFunction(robot.model, {0.0, 0.1}, [&](double) {
+      FixturePose p{test::standingBasePose(robot.profile), stand};
+      p.X_WB.translation().z() += lift;
+      return p;
+    });
+    VerificationReport r;
+    detail::crossValidateSagittal(
+        plan, robot.model, robot.profile, scene, detail::mapPlanToModel(plan, robot.model),
+        VerifyOptions{}, [](double, int) { return false; }, r);
+    const std::size_t n = detail::sampleTimes(plan, 0.001).size();
+    ASSERT_EQ(r.sagittal.size(), 6u);
+    for (const SagittalConfusion& c : r.sagittal) {
+      const bool foot = c.part.find("foot") != std::string::npos;
+      EXPECT_EQ(c.unsafe2d_safe3d, foot && lift < 0.03 ? n : 0u) << c.part << " lift " << lift;
+      EXPECT_EQ(c.both_safe, foot && lift < 0.03 ? 0u : n) << c.part << " lift " << lift;
+      EXPECT_EQ(c.both_unsafe + c.safe2d_unsafe3d, 0u) << c.part;
+    }
+  }
+}
+
 TEST(SampledSagittal, RobotSlidingThroughABoxMatchesTheClosedForm) {
   const TestRobot robot = makeTestBiped();
   // The robot slides rigidly along x: base x = x0 + v t. A 50 x 20 mm box at x in [0.2, 0.25];

@@ -43,7 +43,8 @@ TEST_F(VerifyHrp2, StandingClearOfABoxIsCertifiedSafe) {
   std::size_t self = 0;
   for (std::size_t i = 0; i < robot_->model.links().size(); ++i)
     for (std::size_t k = i + 1; k < robot_->model.links().size(); ++k)
-      if (!isExcludedPair(robot_->profile, robot_->model.links()[i].name, robot_->model.links()[k].name))
+      if (!isExcludedPair(robot_->profile, robot_->model.links()[i].name,
+                          robot_->model.links()[k].name))
         ++self;
   // Both soles are in stance the whole time: their floor pairs are not checked.
   EXPECT_EQ(r.pairs.size(), links + (links - 2) + self);
@@ -53,7 +54,8 @@ TEST_F(VerifyHrp2, StandingClearOfABoxIsCertifiedSafe) {
 TEST_F(VerifyHrp2, BoxThroughTheFootIsUnsafeAndNamesTheFoot) {
   const Plan plan = test::standingPlan(*robot_, 1.0);
   // A 2 cm box under the right toe region: the right foot link penetrates it.
-  const VerificationReport r = verify(plan, robot_->model, robot_->profile, boxAt(0.10, 0.02, 0.03));
+  const VerificationReport r =
+      verify(plan, robot_->model, robot_->profile, boxAt(0.10, 0.02, 0.03));
   ASSERT_EQ(r.verdict, Verdict::Unsafe) << r.summary;
   ASSERT_TRUE(r.first_violation.has_value());
   bool foot = false;
@@ -68,16 +70,18 @@ TEST_F(VerifyHrp2, BoxWithinTheMarginIsUnsafe) {
   const Plan plan = test::standingPlan(*robot_, 1.0);
   const auto X = forwardKinematics(robot_->model, test::standingBasePose(robot_->profile),
                                    standingConfiguration(robot_->profile, robot_->model));
+  const int foot = robot_->model.linkIndex(robot_->profile.right_leg.foot_link);
   double toe = -1;
-  for (const Link& l : robot_->model.links())
-    if (l.name == robot_->profile.right_leg.foot_link)
-      toe = collisionBoundingBox(robot_->model, X).max().x();
-  ASSERT_GT(toe, 0);
-  const VerificationReport near = verify(plan, robot_->model, robot_->profile, boxAt(toe + 0.005, 0.05, 0.15));
+  for (const LinkGeometry& g : robot_->model.links()[static_cast<std::size_t>(foot)].collision)
+    toe = std::max(toe, boundingBox(*g.mesh, X[static_cast<std::size_t>(foot)] * g.X_LG).max().x());
+  ASSERT_GT(toe, 0.1);
+  const VerificationReport near =
+      verify(plan, robot_->model, robot_->profile, boxAt(toe + 0.005, 0.05, 0.15));
   EXPECT_EQ(near.verdict, Verdict::Unsafe) << near.summary;
   VerifyOptions loose;
   loose.obstacle_margin_m = 0.002;
-  const VerificationReport ok = verify(plan, robot_->model, robot_->profile, boxAt(toe + 0.005, 0.05, 0.15), loose);
+  const VerificationReport ok =
+      verify(plan, robot_->model, robot_->profile, boxAt(toe + 0.005, 0.05, 0.15), loose);
   EXPECT_EQ(ok.verdict, Verdict::CertifiedSafe) << ok.summary;
 }
 
@@ -87,12 +91,13 @@ TEST_F(VerifyHrp2, JointOneDegreePastItsLimitForFiveMsIsUnsafe) {
   const double upper = m.joints()[static_cast<std::size_t>(m.jointOfQ(qi))].limits.upper;
   const Eigen::VectorXd stand = standingConfiguration(robot_->profile, m);
   const Eigen::Isometry3d X_WB = test::standingBasePose(robot_->profile);
-  // The elbow rises to upper + 1 deg and is back below the limit 5 ms later (a parabola).
+  // The elbow rests 0.05 rad below its upper limit, rises along a parabola to 1 deg past it and
+  // is back below the limit 5 ms later.
   const double peak = upper + test::deg(1.0), t_peak = 0.5, half = 0.0025;
   const double a = test::deg(1.0) / (half * half);
   const Plan plan = test::planFromFunction(m, test::linspace(0, 1, 401), [&](double t) {
     Eigen::VectorXd q = stand;
-    q[qi] = std::min(upper - 0.01, peak - a * (t - t_peak) * (t - t_peak));
+    q[qi] = std::max(upper - 0.05, peak - a * (t - t_peak) * (t - t_peak));
     return test::FixturePose{X_WB, q};
   });
   const VerificationReport r = verify(plan, m, robot_->profile, boxAt(0.4, 0.05, 0.15));

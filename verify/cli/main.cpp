@@ -1,5 +1,6 @@
 // clearstep: plan and certify humanoid step-over motions. Exit codes (DESIGN.md): 0 certified
 // safe / success, 1 unsafe, 2 usage or input error, 3 unknown, 4 internal error.
+#include "feasibility_command.h"
 #include "model_command.h"
 #include "robot_options.h"
 #include "verify_command.h"
@@ -19,6 +20,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", CLEARSTEP_VERSION);
   int exit_code = kInternalError;
   addModelCommand(app, &exit_code);
+  addFeasibilityCommand(app, &exit_code);
   addVerifyCommand(app, &exit_code);
   try {
     app.parse(argc, argv);

@@ -86,8 +86,11 @@ void printJson(const LoadedRobot& robot, const ModelSummary& s) {
   j["joints"] = joints;
   nlohmann::json meshes = nlohmann::json::array();
   for (const MeshSummary& ms : s.meshes)
-    meshes.push_back({{"link", ms.link}, {"role", ms.role}, {"source", ms.source},
-                      {"triangles", ms.triangles}, {"hash", ms.hash}});
+    meshes.push_back({{"link", ms.link},
+                      {"role", ms.role},
+                      {"source", ms.source},
+                      {"triangles", ms.triangles},
+                      {"hash", ms.hash}});
   j["meshes"] = meshes;
   j["collision_triangles"] = s.collision_triangles;
   j["bbox_zero_posture_m"] = boxJson(s.bbox_zero);

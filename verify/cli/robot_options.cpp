@@ -12,8 +12,9 @@ void addRobotOptions(CLI::App& app, RobotOptions& options) {
                  "Robot URDF file (default: the bundled HRP-2, meshes/hrp2/hrp2.urdf)");
   app.add_option("--package", options.packages,
                  "Resolve package://NAME/ mesh URIs to DIR (NAME=DIR; repeatable)");
-  app.add_option("--profile", options.profile,
-                 "Robot profile JSON (default: <urdf name>_profile.json beside the URDF, if present)");
+  app.add_option(
+      "--profile", options.profile,
+      "Robot profile JSON (default: <urdf name>_profile.json beside the URDF, if present)");
   app.add_flag("--no-profile", options.no_profile, "Do not look for a robot profile");
 }
 

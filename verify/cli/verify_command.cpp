@@ -40,9 +40,10 @@ int exitCodeOf(Verdict v) {
 }
 
 void printViolation(std::ostream& out, const char* label, const Violation& v) {
-  out << "  " << label << ": " << toString(v.kind) << "  " << v.a << (v.b.empty() ? "" : " / " + v.b)
-      << "  t = " << std::setprecision(4) << v.t << " s";
-  if (v.kind == CheckKind::Obstacle || v.kind == CheckKind::SelfCollision || v.kind == CheckKind::Floor)
+  out << "  " << label << ": " << toString(v.kind) << "  " << v.a
+      << (v.b.empty() ? "" : " / " + v.b) << "  t = " << std::setprecision(4) << v.t << " s";
+  if (v.kind == CheckKind::Obstacle || v.kind == CheckKind::SelfCollision ||
+      v.kind == CheckKind::Floor)
     out << "  distance " << std::setprecision(5) << v.signed_distance * 1000 << " mm"
         << (v.decided_exactly ? " (exact)" : "");
   else
@@ -102,8 +103,9 @@ void addVerifyCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("plan", a->plan, "Plan file (JSON from `clearstep plan`, or CSV with --csv)")
       ->required();
   addRobotOptions(*cmd, a->robot);
-  cmd->add_flag("--csv", a->csv,
-                "The plan is CSV (t, base_x..base_qz, one column per joint; see planner/README.md)");
+  cmd->add_flag(
+      "--csv", a->csv,
+      "The plan is CSV (t, base_x..base_qz, one column per joint; see planner/README.md)");
   cmd->add_option("--obstacle", a->obstacle,
                   "Obstacle JSON file; overrides the one the plan records (required with --csv)");
   cmd->add_option("--obstacle-x", a->obstacle_x,

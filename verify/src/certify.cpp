@@ -144,7 +144,8 @@ std::vector<PairSpec> collisionPairs(const Plan& plan, const RobotModel& model,
       if (link == right_foot) spans = complementOf(right_stance, t0, t1);
       if (link == left_foot) spans = complementOf(left_stance, t0, t1);
       if (!spans.empty())
-        pairs.push_back({CheckKind::Floor, static_cast<int>(i), -1, -options.floor_tolerance_m, spans});
+        pairs.push_back(
+            {CheckKind::Floor, static_cast<int>(i), -1, -options.floor_tolerance_m, spans});
     }
     if (options.check_self)
       for (std::size_t k = i + 1; k < cm.links.size(); ++k)
@@ -169,6 +170,31 @@ struct Node {
   std::vector<int> pending;
 };
 
+/** One violation per contiguous violating stretch of a pair (instants closer than two sample
+ *  periods): the stretch's first time, with the witnesses of its worst instant. */
+std::vector<Violation> mergeStretches(std::vector<Violation> instants, double gap) {
+  std::sort(instants.begin(), instants.end(),
+            [](const Violation& a, const Violation& b) { return a.t < b.t; });
+  std::vector<Violation> out;
+  double last_t = -kInf;
+  for (Violation& v : instants) {
+    const double t = v.t;
+    if (!out.empty() && t - last_t <= gap) {
+      Violation& cur = out.back();
+      if (v.signed_distance < cur.signed_distance) {
+        const double first = cur.t;
+        cur = std::move(v);
+        cur.t = first;
+        cur.detail += "; worst at t = " + fmt(t) + " s";
+      }
+    } else {
+      out.push_back(std::move(v));
+    }
+    last_t = t;
+  }
+  return out;
+}
+
 class Certifier {
  public:
   Certifier(const Plan& plan, const RobotModel& model, const CollisionModel& cm,
@@ -180,7 +206,7 @@ class Certifier {
       const PairSpec& s = pairs[p];
       r.kind = s.kind;
       r.a = cm.links[static_cast<std::size_t>(s.body_a)].name;
-      r.b = s.kind == CheckKind::Floor       ? "floor"
+      r.b = s.kind == CheckKind::Floor      ? "floor"
             : s.kind == CheckKind::Obstacle ? cm.obstacles[static_cast<std::size_t>(s.body_b)].name
                                             : cm.links[static_cast<std::size_t>(s.body_b)].name;
       r.margin = s.margin;
@@ -208,10 +234,14 @@ class Certifier {
               [](const ClearanceSample& a, const ClearanceSample& b) { return a.t < b.t; });
     for (Accumulator& a : acc_) {
       PairResult& r = a.result;
-      r.certified_fraction = r.checked_duration > 0 ? std::min(1.0, a.certified_time / r.checked_duration) : 1.0;
-      if (r.violated || r.undecided) r.certified_fraction = std::min(r.certified_fraction, a.certified_time / std::max(r.checked_duration, 1e-300));
+      r.certified_fraction =
+          r.checked_duration > 0 ? std::min(1.0, a.certified_time / r.checked_duration) : 1.0;
+      if (r.violated || r.undecided)
+        r.certified_fraction =
+            std::min(r.certified_fraction, a.certified_time / std::max(r.checked_duration, 1e-300));
       if (!std::isfinite(r.min_distance)) r.min_distance = r.certified_lower_bound;
-      for (Violation& v : a.violations) out.violations.push_back(std::move(v));
+      for (Violation& v : mergeStretches(std::move(a.violations), 2 * opt_.sample_period_s))
+        out.violations.push_back(std::move(v));
       out.pairs.push_back(r);
     }
     out.undecided = std::move(undecided_);
@@ -243,7 +273,8 @@ class Certifier {
       double m = base_shift + base_turn * cm_.lever_base[l];
       for (std::size_t j = 0; j < model_.joints().size(); ++j) {
         if (excursion_[j] == 0) continue;
-        const double lever = model_.joints()[j].type == JointType::Prismatic ? 1.0 : cm_.lever[l][j];
+        const double lever =
+            model_.joints()[j].type == JointType::Prismatic ? 1.0 : cm_.lever[l][j];
         m += excursion_[j] * lever;
       }
       mu_[b] = m;
@@ -261,7 +292,8 @@ class Certifier {
     (void)bd;
   }
 
-  void addViolation(int p, double t, double d, const BodyDistance& bd, bool exact, const std::string& detail) {
+  void addViolation(int p, double t, double d, const BodyDistance& bd, bool exact,
+                    const std::string& detail) {
     Accumulator& a = acc_[static_cast<std::size_t>(p)];
     a.result.violated = true;
     Violation v;
@@ -279,17 +311,6 @@ class Certifier {
     v.triangle_b = bd.triangle_b;
     v.decided_exactly = exact;
     v.detail = detail;
-    // Keep one violation per pair per contiguous stretch: merge with the last if adjacent.
-    if (!a.violations.empty() && t - a.violations.back().t <= 2 * opt_.sample_period_s + 1e-12) {
-      Violation& last = a.violations.back();
-      if (d < last.signed_distance) {
-        const double first_t = last.t;
-        last = v;
-        last.t = first_t;  // keep the first time of the stretch
-        last.detail = detail + " (worst in stretch at t = " + fmt(t) + " s)";
-      }
-      return;
-    }
     a.violations.push_back(std::move(v));
   }
 
@@ -322,7 +343,8 @@ class Certifier {
       const double guard = std::max(kMeshGuard, opt_.ambiguity_band_m);
       auto certify = [&](double lower_bound) {
         acc.certified_time += span;
-        acc.result.certified_lower_bound = std::min(acc.result.certified_lower_bound, lower_bound - mu);
+        acc.result.certified_lower_bound =
+            std::min(acc.result.certified_lower_bound, lower_bound - mu);
       };
       BodyDistance bd;
       double d = 0;
@@ -341,7 +363,8 @@ class Certifier {
         }
       } else {
         // Cheap lower bounds first: bounding spheres, then convex hulls.
-        const double ds = (X_A * A.sphere_center - X_B * B->sphere_center).norm() - A.sphere_radius - B->sphere_radius;
+        const double ds = (X_A * A.sphere_center - X_B * B->sphere_center).norm() -
+                          A.sphere_radius - B->sphere_radius;
         if (ds > need) {
           certify(ds);
           continue;
@@ -372,10 +395,11 @@ class Certifier {
         if (contained) {
           addViolation(p, tm, 0.0, bd, true, "body contained in the other (no surface contact)");
           violated_here = true;
-        } else if (B && (d <= spec.margin + opt_.ambiguity_band_m)) {
-          // Contacts and near-margin distances are re-decided exactly.
-          const ExactDistanceDecision ex =
-              exactDistanceBelow(A.mesh, X_A, B->mesh, X_B, spec.margin, opt_.ambiguity_band_m + 1e-6);
+        } else if (B && (std::abs(d - spec.margin) <= opt_.ambiguity_band_m || d <= 0)) {
+          // Contacts and near-margin distances are re-decided exactly; a distance clearly below
+          // the margin (by more than the band) is a violation on FCL's word alone.
+          const ExactDistanceDecision ex = exactDistanceBelow(
+              A.mesh, X_A, B->mesh, X_B, spec.margin, opt_.ambiguity_band_m + 1e-6);
           ++exact_.queries;
           const bool fcl_below = d < spec.margin;
           if (ex.below_margin == fcl_below) {
@@ -383,20 +407,24 @@ class Certifier {
           } else {
             ++exact_.disagreements;
             if (exact_.disagreement_list.size() < 100)
-              exact_.disagreement_list.push_back("t=" + fmt(tm) + " " + acc.result.a + "/" + acc.result.b +
-                                                 ": FCL " + fmt(d, 9) + " m, CGAL " + (ex.intersecting ? "intersecting" : fmt(ex.distance, 9) + " m"));
+              exact_.disagreement_list.push_back(
+                  "t=" + fmt(tm) + " " + acc.result.a + "/" + acc.result.b + ": FCL " + fmt(d, 9) +
+                  " m, CGAL " + (ex.intersecting ? "intersecting" : fmt(ex.distance, 9) + " m"));
           }
           if (ex.below_margin) {
-            addViolation(p, tm, ex.intersecting ? 0.0 : ex.distance, bd, true,
-                         ex.intersecting ? "surfaces intersect (exact)" : "closer than the margin (exact)");
+            addViolation(
+                p, tm, ex.intersecting ? 0.0 : ex.distance, bd, true,
+                ex.intersecting ? "surfaces intersect (exact)" : "closer than the margin (exact)");
             violated_here = true;
           } else {
             ambiguous_here = true;
           }
         } else if (!B && d < spec.margin + guard && d >= spec.margin) {
           ambiguous_here = true;
-        } else if (d < spec.margin) {  // floor below its (negative) margin: exact by construction
-          addViolation(p, tm, d, bd, false, B ? "closer than the margin" : "below the floor beyond its tolerance");
+        } else if (d <
+                   spec.margin) {  // clearly below the margin (or the floor below its tolerance)
+          addViolation(p, tm, d, bd, false,
+                       B ? "closer than the margin" : "below the floor beyond its tolerance");
           violated_here = true;
         }
       }
@@ -417,7 +445,8 @@ class Certifier {
           u.p_WA = bd.p_WA;
           u.p_WB = bd.p_WB;
           u.detail = (stuck ? std::string("distance within the ambiguity band of the margin")
-                            : "bisection depth limit " + std::to_string(opt_.max_bisection_depth) + " reached") +
+                            : "bisection depth limit " + std::to_string(opt_.max_bisection_depth) +
+                                  " reached") +
                      " on [" + fmt(ta, 9) + ", " + fmt(tb, 9) + "] s: distance " + fmt(d, 9) +
                      " m, motion bound " + fmt(mu, 9) + " m, margin " + fmt(spec.margin) + " m";
           if (undecided_.size() < 1000) undecided_.push_back(u);

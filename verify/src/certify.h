@@ -15,9 +15,9 @@ namespace clearstep::detail {
 /** One pair to certify. */
 struct PairSpec {
   CheckKind kind = CheckKind::Obstacle;
-  int body_a = -1;   ///< index into CollisionModel::links
-  int body_b = -1;   ///< links (SelfCollision), obstacles (Obstacle), -1 (Floor)
-  double margin = 0; ///< required distance, m (negative for the floor: allowed contact depth)
+  int body_a = -1;    ///< index into CollisionModel::links
+  int body_b = -1;    ///< links (SelfCollision), obstacles (Obstacle), -1 (Floor)
+  double margin = 0;  ///< required distance, m (negative for the floor: allowed contact depth)
   std::vector<std::pair<double, double>> spans;  ///< time spans where the pair is checked
 };
 

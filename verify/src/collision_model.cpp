@@ -88,7 +88,8 @@ BodyGeometry makeBody(std::string name, int link, TriangleMesh mesh) {
   const TriangleMesh hull = convexHull(b.mesh.vertices);
   if (!hull.triangles.empty()) {
     b.hull_vertices = hull.vertices;
-    auto verts = std::make_shared<std::vector<fcl::Vector3d>>(hull.vertices.begin(), hull.vertices.end());
+    auto verts =
+        std::make_shared<std::vector<fcl::Vector3d>>(hull.vertices.begin(), hull.vertices.end());
     auto faces = std::make_shared<std::vector<int>>();
     for (const auto& tri : hull.triangles) faces->insert(faces->end(), {3, tri[0], tri[1], tri[2]});
     b.hull = std::make_shared<fcl::Convexd>(verts, static_cast<int>(hull.triangles.size()), faces);

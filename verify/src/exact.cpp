@@ -3,8 +3,8 @@
 #include <clearstep/geometry/mesh_distance.h>
 
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
-#include <CGAL/squared_distance_3.h>
 #include <CGAL/intersections.h>
+#include <CGAL/squared_distance_3.h>
 
 #include <array>
 #include <limits>
@@ -99,7 +99,8 @@ bool exactPointInMesh(const Eigen::Vector3d& p_W, const TriangleMesh& mesh,
       Eigen::Vector3d(0.5773502691896258, 0.5773502691896257, 0.5773502691896259),
       Eigen::Vector3d(-0.2672612419124244, 0.5345224838248488, 0.8017837257372732),
       Eigen::Vector3d(0.7071067811865476, -0.1, 0.7),
-      Eigen::Vector3d(-0.31, -0.83, 0.46), Eigen::Vector3d(0.13, 0.97, -0.2),
+      Eigen::Vector3d(-0.31, -0.83, 0.46),
+      Eigen::Vector3d(0.13, 0.97, -0.2),
       Eigen::Vector3d(-0.91, 0.05, -0.41)};
   for (const Eigen::Vector3d& d : dirs) {
     const K::Ray_3 ray(p, K::Vector_3(d.x(), d.y(), d.z()));

@@ -2,7 +2,6 @@
 #include "sampled_checks.h"
 
 #include <cmath>
-#include <limits>
 #include <sstream>
 #include <stdexcept>
 

@@ -123,8 +123,9 @@ void VerifyOptions::validate() const {
     throw std::invalid_argument("VerifyOptions::validate(): threads = " + std::to_string(threads) +
                                 " must be in [1, 256]");
   if (floor_tolerance_m > 0.05)
-    throw std::invalid_argument("VerifyOptions::validate(): floor_tolerance_m = " +
-                                num(floor_tolerance_m) + " m is larger than 0.05 m: a unit mistake?");
+    throw std::invalid_argument(
+        "VerifyOptions::validate(): floor_tolerance_m = " + num(floor_tolerance_m) +
+        " m is larger than 0.05 m: a unit mistake?");
   if (ambiguity_band_m > std::max(obstacle_margin_m, self_margin_m) && ambiguity_band_m > 1e-3)
     throw std::invalid_argument("VerifyOptions::validate(): ambiguity_band_m = " +
                                 num(ambiguity_band_m) + " m is larger than the margins");
@@ -139,13 +140,13 @@ VerificationReport verify(const Plan& plan, const RobotModel& model, const Robot
                                   "' has a non-finite or non-positive size");
   VerificationReport report;
   report.settings = settingsOf(options);
-  report.versions = {{"clearstep", CLEARSTEP_VERSION},
-                     {"fcl", FCL_VERSION},
-                     {"cgal", CGAL_VERSION_STR},
-                     {"assimp", assimpVersion()},
-                     {"eigen", std::to_string(EIGEN_WORLD_VERSION) + "." +
-                                   std::to_string(EIGEN_MAJOR_VERSION) + "." +
-                                   std::to_string(EIGEN_MINOR_VERSION)}};
+  report.versions = {
+      {"clearstep", CLEARSTEP_VERSION},
+      {"fcl", FCL_VERSION},
+      {"cgal", CGAL_VERSION_STR},
+      {"assimp", assimpVersion()},
+      {"eigen", std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) +
+                    "." + std::to_string(EIGEN_MINOR_VERSION)}};
   for (const Link& l : model.links()) {
     std::string h;
     for (const LinkGeometry& g : l.collision) h += (h.empty() ? "" : "+") + g.hash;
@@ -156,8 +157,10 @@ VerificationReport verify(const Plan& plan, const RobotModel& model, const Robot
   std::vector<std::string> missing;
   const detail::PlanModelMap map = detail::mapPlanToModel(plan, model, &missing);
   const detail::CollisionModel cm = detail::buildCollisionModel(model, scene);
-  const std::vector<detail::PairSpec> pairs = detail::collisionPairs(plan, model, profile, cm, options);
-  detail::CertificationResult cert = detail::certifyCollisions(plan, model, cm, map, pairs, options);
+  const std::vector<detail::PairSpec> pairs =
+      detail::collisionPairs(plan, model, profile, cm, options);
+  detail::CertificationResult cert =
+      detail::certifyCollisions(plan, model, cm, map, pairs, options);
   report.pairs = std::move(cert.pairs);
   report.violations = std::move(cert.violations);
   report.undecided = std::move(cert.undecided);
@@ -172,7 +175,8 @@ VerificationReport verify(const Plan& plan, const RobotModel& model, const Robot
   report.samples = detail::sampleTimes(plan, options.sample_period_s).size();
   if (options.check_limits) {
     detail::checkJointLimits(plan, model, map, options, report);
-    report.sampled.push_back("joint limits: at samples and at the extrema of the polynomial pieces");
+    report.sampled.push_back(
+        "joint limits: at samples and at the extrema of the polynomial pieces");
   }
   if (options.check_balance) {
     detail::checkBalance(plan, model, profile, map, options, report);
@@ -191,10 +195,12 @@ VerificationReport verify(const Plan& plan, const RobotModel& model, const Robot
       const int body = cm.body_of_link.at(static_cast<std::size_t>(link));
       if (body < 0) return false;
       const PlanState s = plan.state(t);
-      const auto X = forwardKinematics(model, s.X_WB, detail::modelConfiguration(map, s, model.nq()));
+      const auto X =
+          forwardKinematics(model, s.X_WB, detail::modelConfiguration(map, s, model.nq()));
       const detail::BodyGeometry& A = cm.links[static_cast<std::size_t>(body)];
       for (const detail::BodyGeometry& O : cm.obstacles)
-        if (detail::meshDistanceFcl(A, X[static_cast<std::size_t>(link)], O, Eigen::Isometry3d::Identity())
+        if (detail::meshDistanceFcl(A, X[static_cast<std::size_t>(link)], O,
+                                    Eigen::Isometry3d::Identity())
                 .distance < options.obstacle_margin_m)
           return true;
       return false;
@@ -211,8 +217,9 @@ VerificationReport verify(const Plan& plan, const RobotModel& model, const Robot
     if (v.kind != CheckKind::Sagittal) deciding.push_back(v);
   if (!deciding.empty()) {
     report.verdict = Verdict::Unsafe;
-    const auto first = std::min_element(deciding.begin(), deciding.end(),
-                                        [](const Violation& a, const Violation& b) { return a.t < b.t; });
+    const auto first =
+        std::min_element(deciding.begin(), deciding.end(),
+                         [](const Violation& a, const Violation& b) { return a.t < b.t; });
     report.first_violation = *first;
     // Worst: the deepest collision if any, else the largest amount.
     const Violation* worst = nullptr;
@@ -224,14 +231,15 @@ VerificationReport verify(const Plan& plan, const RobotModel& model, const Robot
         continue;
       }
       const bool worst_collision = worst->kind == CheckKind::Obstacle ||
-                                   worst->kind == CheckKind::SelfCollision || worst->kind == CheckKind::Floor;
+                                   worst->kind == CheckKind::SelfCollision ||
+                                   worst->kind == CheckKind::Floor;
       if (collision && (!worst_collision || v.amount > worst->amount)) worst = &v;
       if (!collision && !worst_collision && v.amount > worst->amount) worst = &v;
     }
     report.worst_violation = *worst;
-    report.summary = std::to_string(deciding.size()) + " violation(s); first: " +
-                     toString(first->kind) + " " + first->a + (first->b.empty() ? "" : " / " + first->b) +
-                     " at t = " + num(first->t) + " s";
+    report.summary = std::to_string(deciding.size()) +
+                     " violation(s); first: " + toString(first->kind) + " " + first->a +
+                     (first->b.empty() ? "" : " / " + first->b) + " at t = " + num(first->t) + " s";
   } else if (!report.undecided.empty() || report.certified_fraction < 1.0) {
     report.verdict = Verdict::Unknown;
     report.summary = std::to_string(report.undecided.size()) +

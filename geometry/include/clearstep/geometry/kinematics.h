@@ -49,4 +49,4 @@ std::vector<int> subtreeLinks(const RobotModel& model, int link);
 /** Moving joints on the path from the root to `link`, root first (joint indices). */
 std::vector<int> jointPath(const RobotModel& model, int link);
 
-} // namespace clearstep
+}  // namespace clearstep

@@ -33,9 +33,9 @@ LegChain makeLegChain(const RobotModel& model, const RobotProfile& profile, cons
 
 /** Outcome of a leg IK query. */
 struct LegIkResult {
-  bool reachable = false;        ///< a solution reaching the target pose exists (ignoring limits)
-  bool within_limits = false;    ///< that solution respects every joint's position limits
-  std::vector<double> q;         ///< joint positions, chain order, rad (meaningful if reachable)
+  bool reachable = false;      ///< a solution reaching the target pose exists (ignoring limits)
+  bool within_limits = false;  ///< that solution respects every joint's position limits
+  std::vector<double> q;       ///< joint positions, chain order, rad (meaningful if reachable)
   /** Per joint: amount (rad) by which q exceeds its limits; 0 inside. */
   std::vector<double> limit_excess;
   double position_error = 0;     ///< |p_target - p_FK|, m, of the returned q
@@ -55,9 +55,9 @@ LegIkResult solveLegAnalytic(const RobotModel& model, const LegChain& chain,
 /** Options for the numeric solver. */
 struct NumericIkOptions {
   int max_iterations = 200;
-  double damping = 1e-3;           ///< lambda of damped least squares
-  double position_tolerance = 1e-10;    ///< m
-  double orientation_tolerance = 1e-10; ///< rad
+  double damping = 1e-3;                 ///< lambda of damped least squares
+  double position_tolerance = 1e-10;     ///< m
+  double orientation_tolerance = 1e-10;  ///< rad
 };
 
 /** Damped-least-squares IK from the initial guess q0 (chain order). reachable = converged. */
@@ -73,4 +73,4 @@ LegIkResult solveLeg(const RobotModel& model, const LegChain& chain, const Eigen
 Eigen::Isometry3d legForwardKinematics(const RobotModel& model, const LegChain& chain,
                                        const std::vector<double>& q);
 
-} // namespace clearstep
+}  // namespace clearstep

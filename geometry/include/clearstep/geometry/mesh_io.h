@@ -10,8 +10,8 @@ namespace clearstep {
 
 /** Limits that protect the loader from hostile or accidental huge inputs. */
 struct MeshLoadLimits {
-  std::uintmax_t max_file_bytes = 256u << 20; ///< refuse larger files
-  std::size_t max_triangles = 2'000'000;      ///< refuse meshes with more triangles
+  std::uintmax_t max_file_bytes = 256u << 20;  ///< refuse larger files
+  std::size_t max_triangles = 2'000'000;       ///< refuse meshes with more triangles
 };
 
 /** Loads every mesh of a file (STL, COLLADA, OBJ, ... whatever assimp reads) into one mesh in
@@ -35,4 +35,4 @@ void writeCollada(const TriangleMesh& mesh, const std::string& path, const std::
 /** The version of the assimp library meshes are read with ("5.2.5"), for provenance. */
 std::string assimpVersion();
 
-} // namespace clearstep
+}  // namespace clearstep

@@ -24,14 +24,15 @@ struct MeshSummary {
 struct ModelSummary {
   std::string name, source;
   std::size_t links = 0, moving_joints = 0, fixed_joints = 0;
-  double total_mass = 0;                    ///< kg
-  std::optional<double> leg_mass;           ///< kg, both legs (needs a profile)
-  std::optional<double> share_outside_legs; ///< fraction of the total mass (needs a profile)
+  double total_mass = 0;                     ///< kg
+  std::optional<double> leg_mass;            ///< kg, both legs (needs a profile)
+  std::optional<double> share_outside_legs;  ///< fraction of the total mass (needs a profile)
   std::vector<MeshSummary> meshes;
   std::size_t collision_triangles = 0;
   /** Bounding box of all collision geometry at q = 0 with the base at the world origin, m. */
   Eigen::AlignedBox3d bbox_zero;
-  /** Same at the profile's standing posture, base at the standing waist height (needs a profile). */
+  /** Same at the profile's standing posture, base at the standing waist height (needs a profile).
+   */
   std::optional<Eigen::AlignedBox3d> bbox_standing;
   std::vector<std::string> warnings;
 };

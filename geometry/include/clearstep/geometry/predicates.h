@@ -50,4 +50,4 @@ bool polygonIntersectsRect(const std::vector<Point2>& polygon, const Rect2& rect
 bool pointInPolygon(const Point2& p, const std::vector<Point2>& polygon,
                     Arithmetic arithmetic = Arithmetic::Exact);
 
-} // namespace clearstep
+}  // namespace clearstep

@@ -20,8 +20,8 @@ namespace clearstep {
 /** One leg: six joints hip yaw, hip roll, hip pitch, knee, ankle pitch, ankle roll (for the
  *  HRP-2 structure; other structures list their own six or more joints in base-to-foot order). */
 struct LegProfile {
-  std::string name;                  ///< "right" or "left"
-  std::vector<std::string> joints;   ///< base to foot
+  std::string name;                 ///< "right" or "left"
+  std::vector<std::string> joints;  ///< base to foot
   std::string thigh_link, shank_link, foot_link;
   /** Sole frame S in the foot link frame F: origin at the sole centre line below the ankle
    *  (on the sole plane), x forward, z up. m. */
@@ -31,9 +31,9 @@ struct LegProfile {
 /** Sagittal (x, z) outline of the leg parts, each in its own part frame at zero posture:
  *  thigh in the hip-pitch frame, shank in the knee frame, foot in the ankle frame. m. */
 struct SagittalOutline {
-  std::vector<Point2> thigh; ///< hip point then knee point (a segment)
-  std::vector<Point2> shank; ///< closed polygon
-  std::vector<Point2> foot;  ///< triangle ankle, toe, heel
+  std::vector<Point2> thigh;  ///< hip point then knee point (a segment)
+  std::vector<Point2> shank;  ///< closed polygon
+  std::vector<Point2> foot;   ///< triangle ankle, toe, heel
 };
 
 /** A pair of links excluded from self-collision checks, with the reason. */
@@ -44,19 +44,19 @@ struct CollisionExclusion {
 
 /** Everything the planner and verifier need beyond the URDF. */
 struct RobotProfile {
-  std::string robot_name;      ///< must equal the URDF robot name
-  std::string waist_link;      ///< the floating base link
+  std::string robot_name;  ///< must equal the URDF robot name
+  std::string waist_link;  ///< the floating base link
   LegProfile right_leg, left_leg;
-  double toe_length = 0;       ///< d1: ankle to toe along x, m
-  double heel_length = 0;      ///< d2: ankle to heel along x, m
-  double ankle_height = 0;     ///< h_f: ankle above the sole plane, m
-  double sole_width = 0;       ///< along y, m
+  double toe_length = 0;    ///< d1: ankle to toe along x, m
+  double heel_length = 0;   ///< d2: ankle to heel along x, m
+  double ankle_height = 0;  ///< h_f: ankle above the sole plane, m
+  double sole_width = 0;    ///< along y, m
   SagittalOutline outline;
-  std::map<std::string, double> standing_posture; ///< joint name -> position (rad); others 0
-  double standing_waist_height = 0;               ///< waist link origin above the floor, m
-  std::vector<std::string> upper_body_joints;     ///< joints used for balance (chest, arms)
+  std::map<std::string, double> standing_posture;  ///< joint name -> position (rad); others 0
+  double standing_waist_height = 0;                ///< waist link origin above the floor, m
+  std::vector<std::string> upper_body_joints;      ///< joints used for balance (chest, arms)
   std::vector<CollisionExclusion> self_collision_exclusions;
-  std::string source; ///< file it was read from
+  std::string source;  ///< file it was read from
 };
 
 /** Reads and validates a profile against `model`: every link and joint named must exist, the
@@ -70,4 +70,4 @@ Eigen::VectorXd standingConfiguration(const RobotProfile& profile, const RobotMo
 /** True when the unordered pair (a, b) is excluded from self-collision by the profile. */
 bool isExcludedPair(const RobotProfile& profile, const std::string& a, const std::string& b);
 
-} // namespace clearstep
+}  // namespace clearstep

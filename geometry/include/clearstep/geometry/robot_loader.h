@@ -19,9 +19,9 @@ struct RobotLoadOptions {
    *  path (after following symlinks) outside every root is refused. */
   std::vector<std::string> search_roots;
   MeshLoadLimits mesh_limits;
-  std::uintmax_t max_urdf_bytes = 16u << 20; ///< refuse larger URDF files
-  std::size_t max_joints = 1000;             ///< refuse models with more joints
-  bool load_visual = true;                   ///< also load visual meshes
+  std::uintmax_t max_urdf_bytes = 16u << 20;  ///< refuse larger URDF files
+  std::size_t max_joints = 1000;              ///< refuse models with more joints
+  bool load_visual = true;                    ///< also load visual meshes
 };
 
 /** Loads a URDF file. Relative mesh paths resolve against the URDF's directory; `file://`
@@ -41,4 +41,4 @@ RobotModel loadRobotFromString(const std::string& urdf_xml, const std::string& b
 /** Parses "NAME=DIR". @throws std::invalid_argument on a malformed argument. */
 std::pair<std::string, std::string> parsePackageArgument(const std::string& arg);
 
-} // namespace clearstep
+}  // namespace clearstep

@@ -21,11 +21,11 @@ const char* toString(JointType type);
 
 /** Joint limits. Position in rad (m for prismatic); velocity in rad/s (m/s); effort in N m (N). */
 struct JointLimits {
-  bool has_position_limits = false; ///< false for continuous joints
-  double lower = 0;                 ///< rad or m
-  double upper = 0;                 ///< rad or m
-  double velocity = 0;              ///< rad/s or m/s; 0 when the URDF gives none
-  double effort = 0;                ///< N m or N
+  bool has_position_limits = false;  ///< false for continuous joints
+  double lower = 0;                  ///< rad or m
+  double upper = 0;                  ///< rad or m
+  double velocity = 0;               ///< rad/s or m/s; 0 when the URDF gives none
+  double effort = 0;                 ///< N m or N
 };
 
 /** A joint between a parent link P and a child link C. The child frame C coincides with the
@@ -33,27 +33,27 @@ struct JointLimits {
 struct Joint {
   std::string name;
   JointType type = JointType::Fixed;
-  int parent_link = -1;                                   ///< index into RobotModel::links()
-  int child_link = -1;                                    ///< index into RobotModel::links()
-  Eigen::Isometry3d X_PJ = Eigen::Isometry3d::Identity(); ///< joint frame in parent link frame, m
-  Eigen::Vector3d axis_J = Eigen::Vector3d::UnitX();      ///< unit axis in joint frame
+  int parent_link = -1;                                    ///< index into RobotModel::links()
+  int child_link = -1;                                     ///< index into RobotModel::links()
+  Eigen::Isometry3d X_PJ = Eigen::Isometry3d::Identity();  ///< joint frame in parent link frame, m
+  Eigen::Vector3d axis_J = Eigen::Vector3d::UnitX();       ///< unit axis in joint frame
   JointLimits limits;
-  int q_index = -1; ///< position in the configuration vector; -1 for fixed joints
+  int q_index = -1;  ///< position in the configuration vector; -1 for fixed joints
 };
 
 /** Inertia of a link, in the link frame L. */
 struct Inertial {
-  double mass = 0;                                  ///< kg
-  Eigen::Vector3d p_LCm = Eigen::Vector3d::Zero();  ///< centre of mass in L, m
-  Eigen::Matrix3d I_Cm_L = Eigen::Matrix3d::Zero(); ///< inertia about the CoM, axes of L, kg m^2
+  double mass = 0;                                   ///< kg
+  Eigen::Vector3d p_LCm = Eigen::Vector3d::Zero();   ///< centre of mass in L, m
+  Eigen::Matrix3d I_Cm_L = Eigen::Matrix3d::Zero();  ///< inertia about the CoM, axes of L, kg m^2
 };
 
 /** One collision or visual shape of a link: a mesh in its frame G placed at X_LG. */
 struct LinkGeometry {
-  std::shared_ptr<const TriangleMesh> mesh;          ///< scaled to metres; never null
-  Eigen::Isometry3d X_LG = Eigen::Isometry3d::Identity(); ///< shape frame in link frame
-  std::string source;     ///< resolved mesh path, or "box", "cylinder", "sphere"
-  std::string hash;       ///< meshHash() of *mesh
+  std::shared_ptr<const TriangleMesh> mesh;                ///< scaled to metres; never null
+  Eigen::Isometry3d X_LG = Eigen::Isometry3d::Identity();  ///< shape frame in link frame
+  std::string source;  ///< resolved mesh path, or "box", "cylinder", "sphere"
+  std::string hash;    ///< meshHash() of *mesh
 };
 
 /** A rigid body of the robot. */
@@ -78,7 +78,7 @@ class RobotModel {
              std::vector<std::string> warnings = {}, std::string source = {});
 
   const std::string& name() const { return name_; }
-  const std::string& source() const { return source_; } ///< the file it was loaded from, if any
+  const std::string& source() const { return source_; }  ///< the file it was loaded from, if any
   const std::vector<Link>& links() const { return links_; }
   const std::vector<Joint>& joints() const { return joints_; }
   int rootLink() const { return root_; }
@@ -98,7 +98,7 @@ class RobotModel {
   /** True when link `ancestor` is on the path from the root to `link` (or equal to it). */
   bool isAncestor(int ancestor, int link) const;
 
-  double totalMass() const; ///< kg
+  double totalMass() const;  ///< kg
   const std::vector<std::string>& warnings() const { return warnings_; }
 
   /** The all-zero configuration. */
@@ -116,4 +116,4 @@ class RobotModel {
   int nq_ = 0;
 };
 
-} // namespace clearstep
+}  // namespace clearstep

@@ -22,9 +22,9 @@
  * foot lands flat at ankle (s, h_f); both feet start flat at ankle (0, h_f); in Phase 3 the rear
  * foot lands beside the front one, at s), the obstacle's near face x_o, parametrised as
  * x_o = d1 + g + r (s - w - d1 - d2 - 2 g), r in [0, 1], g = clearance + 1 um (the obstacle
- * between the rear toe and the front heel), one waist height z for the whole motion (the planner's constant-height waist), the
- * waist x at the end of Phase 1, x_p4 = a s, and at the start of Phase 3,
- * x_p1' = x_p4 + c (s - x_p4), a, c in [0, 1]. For each swing phase and each crossing offset
+ * between the rear toe and the front heel), one waist height z for the whole motion (the planner's
+ * constant-height waist), the waist x at the end of Phase 1, x_p4 = a s, and at the start of Phase
+ * 3, x_p1' = x_p4 + c (s - x_p4), a, c in [0, 1]. For each swing phase and each crossing offset
  * dx_k (FeasibilityOptions::crossing_offsets), a crossing snapshot with its own variables: the
  * waist x (a fraction b_k of the remaining way along the phase's waist segment, so the waist
  * moves forward monotonically), the swing ankle height z_k and the swing sole angle alpha_k;
@@ -75,14 +75,23 @@
  *
  * ## Solver
  *
- * NLopt: a global stage (default GN_ISRES, whose stochastic ranking handles the inequality
- * constraints natively: no penalty), restarted with several seeds, then a local polish of the
- * best point (default LN_COBYLA, with the same constraints). The optimum is then certified:
- * the largest h for which the final configuration's outline misses the rectangle is computed
- * exactly from the outline (lowest point of each part within the obstacle's x-slab), h_max is
- * set 1e-7 m below it if the optimiser's h was not already, and the exact predicates
- * (polygonIntersectsRect, segmentIntersectsRect, Arithmetic::Exact) confirm it; every other
- * constraint is re-checked without the optimiser's tolerance. A depth with no certified
+ * NLopt, in two stages per model, repeated global_restarts times with different seeds, run k
+ * with the waist height confined to the k-th of global_restarts equal bands of its range:
+ * - global (default GN_ISRES; GN_CRS2_LM, GN_ESCH, GN_DIRECT_L accepted): h is eliminated and
+ *   the configuration variables maximise a **penalty** objective: the height the configuration
+ *   clears (the lowest point of the outline within the obstacle's x-slab, over all snapshots)
+ *   minus 10 x the sum of the non-collision constraint excesses (rad and m). With ISRES's own
+ *   constraint handling instead, one run in three (w = 0.05 m, 10^5 evaluations) found no
+ *   feasible point at all -- the feasible set is thin (knees at their bound); the penalty form
+ *   reached the same optimum from every seed and algorithm tried;
+ * - local polish (LN_COBYLA) of the global point on the model as written above (h a variable,
+ *   every constraint an NLopt inequality constraint).
+ * The best certified point of all runs is kept. Certification: the largest h for which the
+ * final configuration's outline misses the rectangle is computed exactly from the outline
+ * (lowest point of each part within the obstacle's x-slab), h_max is set 1e-7 m below it if the
+ * optimiser's h was not already, and the exact predicates (polygonIntersectsRect,
+ * segmentIntersectsRect, Arithmetic::Exact) confirm it; every other constraint is re-checked
+ * with the real limits (the optimiser works 1e-6 inside them). A depth with no certified
  * configuration is an error.
  *
  * Monotone repair: a solution for depth w stays feasible for any w' < w (the smaller obstacle,
@@ -169,18 +178,23 @@ SagittalRobotModel makeSagittalRobotModel(const RobotModel& model, const RobotPr
 struct FeasibilityOptions {
   /** Obstacle depths w, m, strictly increasing, each in (0, 1]. Default 0.01 to 0.30 by 0.01. */
   std::vector<double> depths = defaultDepths();
-  /** NLopt global algorithm (name as in NLopt without "NLOPT_"): GN_ISRES (native inequality
-   *  constraints) by default; GN_ORIG_DIRECT and GN_ORIG_DIRECT_L also accept constraints. */
+  /** NLopt global algorithm of the penalty stage (name as in NLopt without "NLOPT_"):
+   *  GN_ISRES, GN_CRS2_LM, GN_ESCH or GN_DIRECT_L. */
   std::string global_algorithm = "GN_ISRES";
   /** NLopt local algorithm for the polish: LN_COBYLA (derivative-free, inequality
    *  constraints). */
   std::string local_algorithm = "LN_COBYLA";
-  int global_evaluations = 30000;  ///< per global run
-  int global_restarts = 3;         ///< global runs per model, seeds seed_w, seed_w + 1, ...
-  int global_population = 0;       ///< ISRES population; 0: NLopt's default 20 (n + 1)
-  int local_evaluations = 20000;   ///< per local polish
-  double local_xtol_rel = 1e-10;   ///< relative x tolerance of the polish
-  unsigned seed = 20050802;        ///< base seed; depth w uses seed ^ hash(round(w / 1 um))
+  int global_evaluations = 20000;  ///< per global run
+  /** Global runs per model, seeds mix(seed_w + k); run k searches the k-th of global_restarts
+   *  equal bands of the waist height range (the crouched long-step and the upright short-step
+   *  optima are separate basins). */
+  int global_restarts = 6;
+  /** Population of the global method (ISRES, CRS2, ESCH); 0: NLopt's default (20 (n + 1) for
+   *  ISRES: too many generations lost for these budgets). */
+  int global_population = 60;
+  int local_evaluations = 3000;   ///< per local polish (one per global run)
+  double local_xtol_rel = 1e-10;  ///< relative x tolerance of the polish
+  unsigned seed = 20050802;       ///< base seed; depth w uses seed ^ hash(round(w / 1 um))
   /** **Decision:** required separation of every leg part from the obstacle, m (0: touching is
    *  the limit, as in the paper's model). */
   double clearance = 0.0;
@@ -329,7 +343,8 @@ std::string feasibilityToJson(const FeasibilityTable& table);
 FeasibilityTable parseFeasibilityJson(const std::string& text, const std::string& label);
 
 /** Reads a table file. @throws std::runtime_error ("readFeasibilityTable(): PATH: ...") when it
- *  cannot be read; std::invalid_argument as parseFeasibilityJson() with the path as label. */
+ *  cannot be read; std::invalid_argument as parseFeasibilityJson(), the message starting with
+ *  "readFeasibilityTable(): PATH: ". */
 FeasibilityTable readFeasibilityTable(const std::string& path);
 
 /** Writes a table file atomically (writeFileAtomically()). @throws std::runtime_error naming

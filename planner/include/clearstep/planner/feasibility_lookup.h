@@ -35,7 +35,7 @@ struct FeasibilityLookup {
   std::function<double(double)> waist_x_start_phase3;
   double min_depth = 0;  ///< depths the functions accept: [min_depth, max_depth], m
   double max_depth = 0;
-  std::string source;    ///< where the mappings come from (a file path, "test stand-in", ...)
+  std::string source;  ///< where the mappings come from (a file path, "test stand-in", ...)
 };
 
 /** @throws std::invalid_argument ("validateFeasibilityLookup(): ...") when a required function is

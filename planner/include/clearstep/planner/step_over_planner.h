@@ -52,8 +52,10 @@
  * At every waypoint and at the control points: both legs' IK reachable and within the joint
  * limits, knee flexion >= min_knee_flexion, joint speeds within their URDF limits, the sagittal
  * outline (profile thigh segment, shank polygon, the knee-ankle segment when close_shank_gap,
- * foot triangle; projected from 3D forward kinematics onto x-z) not meeting the obstacle
- * rectangle grown by sagittal_clearance (exact predicates, predicates.h), the swing foot not
+ * foot triangle; projected from 3D forward kinematics onto x-z) staying sagittal_clearance away
+ * from the obstacle rectangle (Euclidean distance in x-z: the rectangle grown by the clearance
+ * in x and upwards is tested with the exact predicates of predicates.h, the two rounded top
+ * corners in floating point; clearance 0 is the paper's exact touching test), the swing foot not
  * below the floor, each swing foot's x(t) non-decreasing (exact, from the polynomial's
  * derivative) and the CoM ground projection inside the support polygon by balance_margin.
  * checkStepOverPlan() re-runs the sagittal, floor and balance checks on a finished Plan at any
@@ -125,15 +127,39 @@ struct StepOverOptions {
   double sole_angle_tolerance = 0.1 * 3.14159265358979323846 / 180.0;
   int max_sole_angle_iterations = 30;  ///< step 7 gives up (attempt fails) after this many
   /** Step 7 **decision**: alpha2_min and alpha3_max are the sole angles at which the ankle pitch
-   *  is this far inside its lower / upper limit, rad (so that the trajectory through them keeps
-   *  the ankle inside its range). When alpha2_min > 0 (the ankle cannot pitch the toe up at f2,
-   *  which the paper reports for the rear foot) alpha2 = alpha2_min instead of r_h alpha2_min,
-   *  which would break the limit; likewise alpha3 = alpha3_max when alpha3_max < 0. */
-  double ankle_limit_margin = 2.0 * 3.14159265358979323846 / 180.0;
+   *  is this far inside its lower / upper limit, rad (20 deg). They come from the shank's pitch
+   *  at f2 / f3 (alpha_lim = shank pitch + ankle limit, the sagittal relation "foot pitch = shank
+   *  pitch + ankle pitch"). The margin is large because the 4-3-4 sole angle does not follow the
+   *  shank between the control points: in Phase 3 the rear shank keeps turning back (to about
+   *  95 deg) after f2 while the foot rises, and with a 2 deg margin the rear ankle passes its
+   *  -75 deg limit just after f2 on the bundled HRP-2 for the 50 x 150 mm box. When
+   *  alpha2_min > 0 (the ankle cannot pitch the toe up at f2, which the paper reports for the rear
+   *  foot) alpha2 = alpha2_min instead of r_h alpha2_min, which would break the limit; likewise
+   *  alpha3 = alpha3_max when alpha3_max < 0. */
+  double ankle_limit_margin = 20.0 * 3.14159265358979323846 / 180.0;
+
+  /** Step 7 **decision** (ours): the sole angles alpha2, alpha3 are capped to +-this, rad
+   *  (45 deg). HRP-2's wide toe-down ankle range (42 deg relative to a steep shank) can give
+   *  r_h alpha3_max above 55 deg at f3, which with the heel delta'_z above the top face puts the
+   *  toe under the floor and makes the 4-3-4 sole angle overshoot far beyond it in the short last
+   *  piece. pi/2 leaves the method's rule untouched. */
+  double max_sole_angle = 45.0 * 3.14159265358979323846 / 180.0;
+  /** **Decision** (ours): the swing sole rolls with the leg: R = Rx(beta) Ry(alpha) with beta
+   *  the change of the hip-ankle line's roll in the y-z plane since the ankle left the floor
+   *  (0 on the floor, smooth, zero rate at lift-off and touch-down). The waist is above the
+   *  stance foot in single support, so the swing leg is spread sideways; a level swing sole then
+   *  needs more ankle roll than HRP-2's 35 deg near the top of the swing. false keeps the sole
+   *  level (the paper's planar foot). */
+  bool swing_foot_roll = true;
 
   /** Step 8: the margins delta_x, delta_z, delta'_x, delta'_z (**decision**: 0.02 m each) and
-   *  the landing clamp. When the fitted x(t) is not monotone, x3 is moved back (bisection) until
-   *  it is, and the move is logged (**decision**, method.md step 8). */
+   *  the landing clamp. **Decision** (method.md step 8, "clamp so that x(t) is monotone"): when
+   *  the fitted x(t) is not monotone, x3 is moved back (scan in 2 mm steps, then bisection) to
+   *  the largest x3 for which it is. When x3 is clamped or moved back, f3 keeps the paper's
+   *  meaning -- the heel delta'_x beyond the far face and delta'_z above the top -- by lowering
+   *  alpha3 to the largest angle that allows it (z3 from the same formula); this can make alpha3
+   *  negative (toe up) when eq. (3) leaves less than delta'_x plus the 4-3-4 curve's forward
+   *  creep between the far face and the landing heel. Both are recorded in the summary. */
   InteriorPointOptions interior;
   /** Step 9 **decision**: chord-length knots. */
   FootTrajectoryOptions foot;
@@ -161,9 +187,9 @@ struct StepOverOptions {
 
   /** Step 12 **decision**: the step shrinks by this much per failed check, m. */
   double step_reduction = 0.01;
-  /** Step 12 **decision**: the sagittal check grows the obstacle rectangle by this much on every
-   *  side (but not below the floor), m: the verifier's default obstacle margin, so that accepted
-   *  plans are meant to be certifiable in 3D; 0 gives the paper's touching test. */
+  /** Step 12 **decision**: every leg part must stay this far from the obstacle rectangle in the
+   *  sagittal plane (Euclidean; see the file doc), m: the verifier's default obstacle margin, so
+   *  that accepted plans are meant to be certifiable in 3D; 0 gives the paper's touching test. */
   double sagittal_clearance = 0.01;
   /** Step 12 **decision**: add the knee-ankle segment to the shank outline (the profile's shank
    *  polygon ends above the ankle and would let an obstacle corner through the gap). */
@@ -202,8 +228,8 @@ void validateStepOverOptions(const StepOverOptions& options);
 
 /** Start and end times of the five parts, s. */
 struct PhaseTimes {
-  double approach_start = 0, phase1_start = 0, phase2_start = 0, phase3_start = 0,
-         settle_start = 0, end = 0;
+  double approach_start = 0, phase1_start = 0, phase2_start = 0, phase3_start = 0, settle_start = 0,
+         end = 0;
 };
 
 /** The planned trajectories (sagittal foot curves, waist curves), for inspection and tests.
@@ -219,22 +245,22 @@ struct StepOverTrajectories {
 
 /** The numbers the planner derived, for the report (m, rad). */
 struct StepOverSummary {
-  double h_max = 0;        ///< h_max(w) from the lookup
-  double w_max = 0;        ///< w_max(h) from the lookup (VO2's depth)
+  double h_max = 0;  ///< h_max(w) from the lookup
+  double w_max = 0;  ///< w_max(h) from the lookup (VO2's depth)
   double s_vo1 = 0, s_vo2 = 0;
-  double step_length_eq2 = 0;  ///< s_l of eq. (2), before any shrinking
-  double height_ratio = 0;     ///< r_h = h / h_max
+  double step_length_eq2 = 0;                           ///< s_l of eq. (2), before any shrinking
+  double height_ratio = 0;                              ///< r_h = h / h_max
   Eigen::Vector2d waist_vo1 = Eigen::Vector2d::Zero();  ///< (x, z) end of Phase 1, VO1
   Eigen::Vector2d waist_vo2 = Eigen::Vector2d::Zero();  ///< (x, z) end of Phase 1, VO2
-  double waist_height_eq5 = 0;  ///< z_p4 of eq. (5)
-  double waist_height = 0;      ///< the planned waist height (after step 11's lowering)
-  double p0_raise = 0;          ///< how far p0 was raised above the waist line (0: no p0)
+  double waist_height_eq5 = 0;                          ///< z_p4 of eq. (5)
+  double waist_height = 0;  ///< the planned waist height (after step 11's lowering)
+  double p0_raise = 0;      ///< how far p0 was raised above the waist line (0: no p0)
   bool p0_used = false;
   /** Front (Phase 1) and rear (Phase 3) foot: sole-angle limits from the IK (step 7). */
   double front_alpha2_min = 0, front_alpha3_max = 0, rear_alpha2_min = 0, rear_alpha3_max = 0;
   int front_sole_iterations = 0, rear_sole_iterations = 0;
   bool front_f3_moved = false, rear_f3_moved = false;  ///< clamped or moved back (step 8)
-  int attempts = 0;             ///< log entries
+  int attempts = 0;                                    ///< log entries
   // Over the final plan's waypoints:
   double min_sagittal_clearance = 0;  ///< smallest leg-obstacle distance in x-z (unenlarged), m
   double min_com_margin = 0;          ///< smallest CoM margin inside the support polygon, m
@@ -246,10 +272,10 @@ struct StepOverSummary {
  *  exception. */
 struct PlanResult {
   bool feasible = false;
-  std::string reason;        ///< why infeasible (empty when feasible)
-  std::optional<Plan> plan;  ///< set when feasible
+  std::string reason;            ///< why infeasible (empty when feasible)
+  std::optional<Plan> plan;      ///< set when feasible
   std::vector<PlanAttempt> log;  ///< every attempt: what was tried, what failed, what changed
-  StepOverSummary summary;   ///< as far as the planner got
+  StepOverSummary summary;       ///< as far as the planner got
   std::optional<StepOverTrajectories> trajectories;  ///< the final attempt's, when feasible
 };
 
@@ -267,19 +293,19 @@ std::string stepOverGeneratorName();
 
 /** Options of checkStepOverPlan(). */
 struct StepOverCheckOptions {
-  double sample_period = 0.001;     ///< s
-  double sagittal_clearance = 0.01; ///< m, as StepOverOptions::sagittal_clearance
-  bool close_shank_gap = true;      ///< as StepOverOptions::close_shank_gap
-  double floor_tolerance = 1e-6;    ///< m
-  double balance_margin = 0.0;      ///< m
+  double sample_period = 0.001;      ///< s
+  double sagittal_clearance = 0.01;  ///< m, as StepOverOptions::sagittal_clearance
+  bool close_shank_gap = true;       ///< as StepOverOptions::close_shank_gap
+  double floor_tolerance = 1e-6;     ///< m
+  double balance_margin = 0.0;       ///< m
 };
 
 /** One sample where a check failed. */
 struct StepOverCheckFailure {
-  double t = 0;          ///< s
-  std::string check;     ///< "sagittal", "floor", "balance"
-  std::string part;      ///< "right shank", ... or the support ("left")
-  double amount = 0;     ///< floor: depth below the floor; balance: margin (negative), m
+  double t = 0;       ///< s
+  std::string check;  ///< "sagittal", "floor", "balance"
+  std::string part;   ///< "right shank", ... or the support ("left")
+  double amount = 0;  ///< floor: depth below the floor; balance: margin (negative), m
 };
 
 /** Result of checkStepOverPlan(). */

@@ -54,7 +54,7 @@ void validateUpperBodyBalanceOptions(const UpperBodyBalanceOptions& options);
 struct UpperBodyStep {
   Eigen::Vector2d com_desired = Eigen::Vector2d::Zero();    ///< r_des (x, y), W, m
   Eigen::Vector2d com_predicted = Eigen::Vector2d::Zero();  ///< r_pred before the step, m
-  Eigen::Vector2d com_linear = Eigen::Vector2d::Zero();  ///< r_pred + J_u dq (first order), m
+  Eigen::Vector2d com_linear = Eigen::Vector2d::Zero();     ///< r_pred + J_u dq (first order), m
   int saturated = 0;  ///< joints held at their position or speed box in this step
 };
 
@@ -89,16 +89,19 @@ class UpperBodyBalancer {
   const UpperBodyBalanceOptions& options() const { return options_; }
 
  private:
+  /** Link poses (rotation, origin) and CoMs in W into the buffers: a forward pass over the
+   *  joints with 3 x 3 rotations (the same kinematics as forwardKinematics(), faster). */
   void computePoses(const Eigen::Isometry3d& X_WB, const Eigen::VectorXd& q);
   const RobotModel* model_;
   UpperBodyBalanceOptions options_;
-  std::vector<int> joint_;                  ///< joint indices
-  std::vector<int> q_index_;                ///< configuration indices
-  std::vector<std::vector<int>> subtree_;   ///< links moved by each joint
+  std::vector<int> joint_;                     ///< joint indices
+  std::vector<int> q_index_;                   ///< configuration indices
+  std::vector<std::vector<int>> subtree_;      ///< links moved by each joint
   std::vector<double> lower_, upper_, speed_;  ///< rad, rad, rad/s (0: none)
   double total_mass_ = 0;
-  std::vector<Eigen::Isometry3d> X_WL_;     ///< buffer
-  std::vector<Eigen::Vector3d> p_Cm_;       ///< buffer: link CoMs in W
+  std::vector<Eigen::Matrix3d> R_WL_;  ///< buffer: link rotations in W
+  std::vector<Eigen::Vector3d> p_WL_;  ///< buffer: link origins in W, m
+  std::vector<Eigen::Vector3d> p_Cm_;  ///< buffer: link CoMs in W, m
 };
 
 }  // namespace clearstep

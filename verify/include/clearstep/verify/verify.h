@@ -24,21 +24,21 @@ namespace clearstep {
 
 /** Options of verify(); units in the names. */
 struct VerifyOptions {
-  double obstacle_margin_m = 0.01;     ///< required clearance link–obstacle
-  double self_margin_m = 0.005;        ///< required clearance link–link
+  double obstacle_margin_m = 0.01;  ///< required clearance link–obstacle
+  double self_margin_m = 0.005;     ///< required clearance link–link
   /** A link may come this close to the floor (or touch it, or sink this deep: the margin of a
    *  floor pair is −floor_tolerance_m). Covers lift-off and touch-down of the swing sole. */
   double floor_tolerance_m = 1e-3;
-  double sample_period_s = 0.001;      ///< period of the sampled checks
+  double sample_period_s = 0.001;  ///< period of the sampled checks
   /** Distances within this band of a pair's margin are re-decided exactly (CGAL). */
   double ambiguity_band_m = 1e-6;
-  int max_bisection_depth = 30;        ///< deeper intervals are reported Unknown
-  double stance_height_tolerance_m = 1e-4;   ///< stance sole lifted or sunk by more is a violation
-  double stance_tilt_tolerance_rad = 1e-3;   ///< stance sole tilted by more is a violation
-  double stance_slide_tolerance_m = 1e-4;    ///< stance sole moved in x–y by more is a violation
-  double kinematic_tolerance_m = 1e-4;       ///< FK vs planned frame position
-  double kinematic_tolerance_rad = 1e-3;     ///< FK vs planned frame orientation
-  double balance_margin_m = 0.0;             ///< required CoM/ZMP margin inside the polygon
+  int max_bisection_depth = 30;             ///< deeper intervals are reported Unknown
+  double stance_height_tolerance_m = 1e-4;  ///< stance sole lifted or sunk by more is a violation
+  double stance_tilt_tolerance_rad = 1e-3;  ///< stance sole tilted by more is a violation
+  double stance_slide_tolerance_m = 1e-4;   ///< stance sole moved in x–y by more is a violation
+  double kinematic_tolerance_m = 1e-4;      ///< FK vs planned frame position
+  double kinematic_tolerance_rad = 1e-3;    ///< FK vs planned frame orientation
+  double balance_margin_m = 0.0;            ///< required CoM/ZMP margin inside the polygon
   bool check_obstacles = true, check_self = true, check_floor = true;
   bool check_sagittal = true, check_stance = true, check_limits = true;
   bool check_balance = true, check_kinematics = true;
