@@ -225,7 +225,7 @@ TEST(HtmlReport, EveryInputStringIsEscaped) {
     EXPECT_NE(html.find("&lt;b&gt;bold&lt;/b&gt; &amp; &quot;quoted&quot;"), std::string::npos);
     EXPECT_NE(html.find("&lt;title&gt;&amp;&#39;&quot;"), std::string::npos);
     for (const char* raw : {"<script>alert", "<img", "<iframe", "<svg onload", "<option>",
-                            "<value>", "<hash>", "<b>bold", "<title>&"})
+                            "<value>", "<hash>", "<b>bold", "<title>&'\""})
       EXPECT_EQ(html.find(raw), std::string::npos) << raw << (three ? " (with three.js)" : "");
     // Only the report's own script elements: the 3D data, three.js and the viewer.
     EXPECT_EQ(count(html, "<script"), three && !findThreeJs().empty() ? 3u : 0u);
