@@ -83,10 +83,12 @@ int childLink(const RobotModel& m, const std::string& joint) {
   return m.joints()[static_cast<std::size_t>(m.jointIndex(joint))].child_link;
 }
 
-/** Re-checks one snapshot of a row with the 3D model (feasibility.h's constraints, no planar
- *  code involved). */
-void recheckSnapshot(const Hrp2& h, const FeasibilityRow& row, const FeasibilitySnapshot& s) {
-  SCOPED_TRACE("depth " + std::to_string(row.depth) + " snapshot " + s.name);
+/** What is wrong with one snapshot of a row, checked with the 3D model (feasibility.h's
+ *  constraints; no planar code involved). Empty when it satisfies every constraint. */
+std::vector<std::string> recheckSnapshot(const Hrp2& h, const FeasibilityRow& row,
+                                         const FeasibilitySnapshot& s) {
+  std::vector<std::string> problems;
+  auto fail = [&](const std::string& what) { problems.push_back(s.name + ": " + what); };
   const RobotModel& m = h.model;
   const FeasibilityOptions& o = h.table.options;
   const SagittalRobotModel& sm = h.table.sagittal_model;
@@ -101,11 +103,11 @@ void recheckSnapshot(const Hrp2& h, const FeasibilityRow& row, const Feasibility
   for (const LegProfile* leg : {&h.profile.right_leg, &h.profile.left_leg})
     for (const std::string& name : leg->joints) {
       const Joint& j = m.joints()[static_cast<std::size_t>(m.jointIndex(name))];
-      EXPECT_GE(q[j.q_index], j.limits.lower) << name;
-      EXPECT_LE(q[j.q_index], j.limits.upper) << name;
+      if (!(q[j.q_index] >= j.limits.lower && q[j.q_index] <= j.limits.upper))
+        fail(name + " = " + std::to_string(q[j.q_index]) + " rad outside its range");
     }
-  EXPECT_GE(s.q_lead[1] * sm.lead.sign[1], o.min_knee_flexion);
-  EXPECT_GE(s.q_rear[1] * sm.rear.sign[1], o.min_knee_flexion);
+  if (!(s.q_lead[1] * sm.lead.sign[1] >= o.min_knee_flexion)) fail("lead knee below the bound");
+  if (!(s.q_rear[1] * sm.rear.sign[1] >= o.min_knee_flexion)) fail("rear knee below the bound");
 
   Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
   X_WB.translation() = Eigen::Vector3d(s.p_W_waist.x(), 0.0, s.p_W_waist.y());
@@ -120,45 +122,45 @@ void recheckSnapshot(const Hrp2& h, const FeasibilityRow& row, const Feasibility
     const LegProfile& leg = li == 0 ? h.profile.right_leg : h.profile.left_leg;
     const SagittalLegModel& sleg = li == 0 ? sm.lead : sm.rear;
     const bool swings = li == 0 ? lead_swings : rear_swings;
-    const Eigen::Isometry3d& X_WT = X_WL[static_cast<std::size_t>(m.linkIndex(leg.thigh_link))];
-    const Eigen::Isometry3d& X_WK = X_WL[static_cast<std::size_t>(m.linkIndex(leg.shank_link))];
-    const Eigen::Isometry3d& X_WA = X_WL[static_cast<std::size_t>(childLink(m, leg.joints.back()))];
-    const Eigen::Vector3d knee =
-        X_WL[static_cast<std::size_t>(childLink(m, sleg.joints[1]))].translation();
-    const Eigen::Vector3d ankle =
-        X_WL[static_cast<std::size_t>(childLink(m, sleg.joints[2]))].translation();
-    std::vector<std::vector<Point2>> parts = {project(h.profile.outline.thigh, X_WT),
-                                              project(h.profile.outline.shank, X_WK),
-                                              project(h.profile.outline.foot, X_WA)};
+    const auto pose = [&](int link) -> const Eigen::Isometry3d& {
+      return X_WL[static_cast<std::size_t>(link)];
+    };
+    const Eigen::Vector3d knee = pose(childLink(m, sleg.joints[1])).translation();
+    const Eigen::Vector3d ankle = pose(childLink(m, sleg.joints[2])).translation();
+    std::vector<std::vector<Point2>> parts = {
+        project(h.profile.outline.thigh, pose(m.linkIndex(leg.thigh_link))),
+        project(h.profile.outline.shank, pose(m.linkIndex(leg.shank_link))),
+        project(h.profile.outline.foot, pose(childLink(m, leg.joints.back())))};
     if (o.close_shank_gap) parts.push_back({xz(knee), xz(ankle)});
     for (std::size_t p = 0; p < parts.size(); ++p)
-      EXPECT_FALSE(hits(parts[p], rect)) << leg.name << " part " << p << " meets the obstacle";
+      if (hits(parts[p], rect))
+        fail(leg.name + " part " + std::to_string(p) + " meets the obstacle");
     // The planar model's ankle agrees with the 3D kinematics.
     const Point2 planar_ankle = li == 0 ? s.p_W_lead_ankle : s.p_W_rear_ankle;
-    EXPECT_NEAR((xz(ankle) - planar_ankle).norm(), 0.0, 1e-9) << leg.name;
-    const Eigen::Isometry3d X_WS =
-        X_WL[static_cast<std::size_t>(m.linkIndex(leg.foot_link))] * leg.X_FS;
+    if (!((xz(ankle) - planar_ankle).norm() < 1e-9)) fail(leg.name + " ankle differs from 3D FK");
+    const Eigen::Isometry3d X_WS = pose(m.linkIndex(leg.foot_link)) * leg.X_FS;
     sole_x[static_cast<std::size_t>(li)] = X_WS.translation().x();
     if (swings) {
       for (const auto& part : parts)
-        for (const Point2& p : part) EXPECT_GE(p.y(), 0.0) << leg.name << " swing leg below floor";
+        for (const Point2& p : part)
+          if (!(p.y() >= 0.0)) fail(leg.name + " swing leg below the floor");
       // The crossing snapshot's ankle is at the obstacle's centre plus an offset.
       bool at_offset = false;
       for (double d : o.crossing_offsets)
         at_offset = at_offset || std::abs(ankle.x() - (x_o + 0.5 * w + d)) < 1e-9;
-      EXPECT_TRUE(at_offset) << "swing ankle x " << ankle.x();
+      if (!at_offset) fail(leg.name + " swing ankle x " + std::to_string(ankle.x()));
     } else {
       // Flat on the floor, at x = 0 or x = s.
-      EXPECT_NEAR(X_WS.translation().z(), 0.0, 1e-9) << leg.name;
-      EXPECT_NEAR(X_WS.linear()(2, 2), 1.0, 1e-12) << leg.name;
+      if (!(std::abs(X_WS.translation().z()) < 1e-9)) fail(leg.name + " sole off the floor");
+      if (!(std::abs(X_WS.linear()(2, 2) - 1.0) < 1e-12)) fail(leg.name + " sole not flat");
       const double x = X_WS.translation().x();
-      EXPECT_TRUE(std::abs(x) < 1e-9 || std::abs(x - row.step_length) < 1e-9)
-          << leg.name << " sole at x = " << x;
+      if (!(std::abs(x) < 1e-9 || std::abs(x - row.step_length) < 1e-9))
+        fail(leg.name + " sole at x = " + std::to_string(x));
     }
   }
   // Static balance with the model's full mass distribution.
   const double com = centerOfMass(m, X_WL).x();
-  EXPECT_NEAR(com, s.com_x, 1e-9) << "planar CoM disagrees with the 3D model";
+  if (!(std::abs(com - s.com_x) < 1e-9)) fail("planar CoM disagrees with the 3D model");
   const double d1 = h.profile.toe_length, d2 = h.profile.heel_length;
   double lo = 0, hi = 0;
   switch (s.support) {
@@ -175,8 +177,23 @@ void recheckSnapshot(const Hrp2& h, const FeasibilityRow& row, const Feasibility
       hi = std::max(sole_x[0], sole_x[1]) + d1;
       break;
   }
-  EXPECT_GT(com, lo + o.balance_margin);
-  EXPECT_LT(com, hi - o.balance_margin);
+  if (!(com > lo + o.balance_margin && com < hi - o.balance_margin))
+    fail("CoM x " + std::to_string(com) + " outside the support [" + std::to_string(lo) + ", " +
+         std::to_string(hi) + "]");
+  return problems;
+}
+
+std::vector<std::string> recheckRow(const Hrp2& h, const FeasibilityRow& row) {
+  std::vector<std::string> all;
+  for (const FeasibilitySnapshot& s : row.snapshots)
+    for (std::string& p : recheckSnapshot(h, row, s)) all.push_back(std::move(p));
+  return all;
+}
+
+std::string join(const std::vector<std::string>& v) {
+  std::string out;
+  for (const std::string& s : v) out += "\n  " + s;
+  return out;
 }
 
 // ---------------------------------------------------------------- sagittal model
@@ -294,13 +311,49 @@ TEST(SeparationMeasure, LowestPointInSlabIsTheExactHeightLimit) {
 TEST(FeasibilityTableFile, EveryRowIsFeasibleByAnIndependentCheck) {
   const Hrp2& h = hrp2();
   ASSERT_EQ(h.table.rows.size(), FeasibilityOptions::defaultDepths().size());
+  std::size_t snapshots = 0;
   for (const FeasibilityRow& row : h.table.rows) {
     ASSERT_FALSE(row.snapshots.empty());
-    for (const FeasibilitySnapshot& s : row.snapshots) recheckSnapshot(h, row, s);
+    snapshots += row.snapshots.size();
+    const std::vector<std::string> problems = recheckRow(h, row);
+    EXPECT_TRUE(problems.empty()) << "depth " << row.depth << ":" << join(problems);
+    // Tight: 0.1 mm higher, the same configuration meets the obstacle (the checker can fail,
+    // and h_max is the configuration's own limit, not a conservative value).
+    FeasibilityRow higher = row;
+    higher.h_max += 1e-4;
+    const std::vector<std::string> higher_problems = recheckRow(h, higher);
+    EXPECT_FALSE(higher_problems.empty()) << "depth " << row.depth;
+    for (const std::string& p : higher_problems)
+      EXPECT_NE(p.find("meets the obstacle"), std::string::npos) << p;
     // The obstacle lies between the rear toe and the front heel.
     EXPECT_GE(row.obstacle_distance, h.profile.toe_length);
     EXPECT_LE(row.obstacle_distance + row.depth, row.step_length - h.profile.heel_length);
   }
+  EXPECT_EQ(snapshots,
+            h.table.rows.size() * (4 + 2 * h.table.options.crossing_offsets.size() +
+                                   static_cast<std::size_t>(h.table.options.phase2_samples)));
+}
+
+TEST(FeasibilityTableFile, RecheckCatchesEachKindOfViolation) {
+  // The re-check used above must be able to fail on each constraint it claims to check.
+  const Hrp2& h = hrp2();
+  const FeasibilityRow& row = h.table.rows[4];
+  auto problemsWith = [&](auto edit) {
+    FeasibilityRow r = row;
+    edit(r);
+    return join(recheckRow(h, r));
+  };
+  expectContains(problemsWith([](FeasibilityRow& r) { r.snapshots[0].q_lead[1] = 2.7; }),
+                 "RLEG_JOINT3");
+  expectContains(problemsWith([](FeasibilityRow& r) { r.snapshots[0].p_W_waist.y() += 0.01; }),
+                 "sole off the floor");
+  expectContains(problemsWith([](FeasibilityRow& r) {
+                   for (FeasibilitySnapshot& s : r.snapshots)  // CoM over the front sole
+                     if (s.name == "phase2_end") s.support = SnapshotSupport::Rear;
+                 }),
+                 "phase2_end: CoM x");
+  expectContains(problemsWith([](FeasibilityRow& r) { r.obstacle_distance = 0.0; }),
+                 "meets the obstacle");
 }
 
 TEST(FeasibilityTableFile, HeightIsNonIncreasingInDepth) {
@@ -321,10 +374,9 @@ TEST(FeasibilityTableFile, DeeperSolutionClearsEveryNarrowerCentredObstacle) {
     FeasibilityRow narrower = rows[i];
     narrower.depth = rows[i - 1].depth;
     narrower.obstacle_distance += 0.5 * (rows[i].depth - narrower.depth);
-    for (const FeasibilitySnapshot& s : narrower.snapshots) {
-      // Collision part of the re-check only (the crossing offsets refer to the same centre).
-      recheckSnapshot(h, narrower, s);
-    }
+    // The crossing offsets refer to the same centre, so the whole re-check applies.
+    const std::vector<std::string> problems = recheckRow(h, narrower);
+    EXPECT_TRUE(problems.empty()) << "depth " << narrower.depth << ":" << join(problems);
   }
 }
 

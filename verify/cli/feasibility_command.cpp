@@ -141,7 +141,8 @@ void printTable(const FeasibilityTable& t) {
         << mm(r.step_length, 0) << std::setw(9) << mm(r.obstacle_distance, 0) << std::setw(12)
         << mm(r.waist_x_end_phase1, 0) << "," << std::setw(4) << mm(r.waist_z_end_phase1, 0)
         << std::setw(21) << r.binding_phase << (r.repaired ? " (repaired)" : "          ");
-    for (double p : r.phase_h_max) out << "  " << (std::isnan(p) ? std::string("-") : mm(p));
+    for (double p : r.phase_h_max)
+      out << std::setw(7) << (std::isnan(p) ? std::string("-") : mm(p));
     out << "\n";
   }
 }
@@ -189,10 +190,12 @@ void run(const FeasibilityArgs& args) {
   const double first = table.rows.front().depth, last = table.rows.back().depth;
   if (kPaperDepth >= first && kPaperDepth <= last) {
     const double h = table.hMax(kPaperDepth);
-    std::cout << "h_max(" << mm(kPaperDepth, 0) << " mm) = " << mm(h)
-              << " mm; paper (Guan, Neo, Yokoi 2005): " << mm(kPaperHeight) << " mm ("
-              << std::showpos << std::setprecision(1) << 100 * (h - kPaperHeight) / kPaperHeight
-              << std::noshowpos << " %)\n";
+    std::cout << "h_max(" << mm(kPaperDepth, 0) << " mm) = " << mm(h) << " mm; paper (Guan, Neo, "
+              << "Yokoi 2005, HRP-2): " << mm(kPaperHeight) << " mm";
+    if (table.robot_name == "HRP2")
+      std::cout << " (" << std::showpos << std::setprecision(1)
+                << 100 * (h - kPaperHeight) / kPaperHeight << std::noshowpos << " %)";
+    std::cout << "\n";
   }
   describeChanges(out_path, table);
   writeFeasibilityTable(table, out_path);

@@ -24,12 +24,14 @@
  * x_o = d1 + g + r (s - w - d1 - d2 - 2 g), r in [0, 1], g = clearance + 1 um (the obstacle
  * between the rear toe and the front heel), one waist height z for the whole motion (the planner's
  * constant-height waist), the waist x at the end of Phase 1, x_p4 = a s, and at the start of Phase
- * 3, x_p1' = x_p4 + c (s - x_p4), a, c in [0, 1]. For each swing phase and each crossing offset
- * dx_k (FeasibilityOptions::crossing_offsets), a crossing snapshot with its own variables: the
- * waist x (a fraction b_k of the remaining way along the phase's waist segment, so the waist
- * moves forward monotonically), the swing ankle height z_k and the swing sole angle alpha_k;
- * the swing ankle x is fixed at the obstacle centre plus dx_k, x_o + w/2 + dx_k (by continuity,
- * every swing motion from behind to in front of the obstacle passes that x).
+ * 3, x_p1' = x_p4 + c (s - x_p4), a, c in [0, 1], and the raise D >= 0 of the waist in the middle
+ * of Phase 2 (the planner's p0, method.md step 13): z + D 16 t^2 (1 - t)^2 at progress t. For each
+ * swing phase and each crossing offset dx_k (FeasibilityOptions::crossing_offsets), a crossing
+ * snapshot with its own variables: the waist x (a fraction b_k of the remaining way along the
+ * phase's waist segment, so the waist moves forward monotonically), the swing ankle height z_k and
+ * the swing sole angle alpha_k; the swing ankle x is fixed at the obstacle centre plus dx_k, x_o +
+ * w/2 + dx_k (by continuity, every swing motion from behind to in front of the obstacle passes that
+ * x).
  *
  * Snapshots (waist (x, z); stance feet flat on the floor):
  * - Phase 1, rear-leg stance, the front foot passes over the obstacle:
@@ -38,7 +40,8 @@
  *   rear sole.
  * - Phase 2, double support straddling the obstacle, both feet flat on either side:
  *   "phase2_start" (= the end of Phase 1) waist (x_p4, z), CoM still over the rear sole;
- *   "phase2_sample_j" waist on the straight line to x_p1', CoM inside the hull of both soles;
+ *   "phase2_sample_j" waist x evenly between x_p4 and x_p1', height raised by the D profile, CoM
+ *   inside the hull of both soles;
  *   "phase2_end" waist (x_p1', z), CoM over the front sole.
  * - Phase 3, front-leg stance, the rear foot passes over: "phase3_crossing_k" waist between
  *   x_p1' and s, front foot at s, rear ankle at (x_o + w/2 + dx_k, z_k), alpha_k; CoM over the
@@ -61,9 +64,9 @@
  *   max over the edge normals n of P and R of [min_{q in R} n.q - max_{p in P} n.p]: > 0 exactly
  *   when P and R are disjoint, the true distance or a lower bound of it, minus the penetration
  *   depth when they overlap. Along an edge a->b of P the gap is
- *   min_{q in R} signedArea2(a, b, q) / |b - a|: the paper's signed triangle areas between the
- *   leg's outline edges and the obstacle's vertices (and the obstacle's edges and the leg's
- *   vertices), normalised to a length so that the constraint is continuous and in metres;
+ *   min_{q in R} signedArea2(b, a, q) / |b - a| (P counter-clockwise): the paper's signed triangle
+ * areas between the leg's outline edges and the obstacle's vertices (and the obstacle's edges and
+ * the leg's vertices), normalised to a length so that the constraint is continuous and in metres;
  * - the swing leg stays above the floor (lowest outline point z >= 0).
  *
  * Phase models: Phase 1 = phase1_start, phase1_crossing_k, phase2_start; Phase 2 =
@@ -83,7 +86,7 @@
  *   minus 10 x the sum of the non-collision constraint excesses (rad and m). With ISRES's own
  *   constraint handling instead, one run in three (w = 0.05 m, 10^5 evaluations) found no
  *   feasible point at all -- the feasible set is thin (knees at their bound); the penalty form
- *   reached the same optimum from every seed and algorithm tried;
+ *   reached the same optimum from every seed and algorithm tried at that depth;
  * - local polish (LN_COBYLA) of the global point on the model as written above (h a variable,
  *   every constraint an NLopt inequality constraint).
  * The best certified point of all runs is kept. Certification: the largest h for which the
