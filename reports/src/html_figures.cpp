@@ -161,24 +161,32 @@ SampledPlan samplePlan(const PlanSampler& sampler, double period, const char* fn
   return sp;
 }
 
-FocusInstant worstClearance(const VerificationReport& r) {
+FocusInstant worstClearance(const VerificationReport& r, bool obstacle_only) {
   FocusInstant f;
-  const Violation* deepest = nullptr;
+  const auto wanted = [&](CheckKind k) {
+    return obstacle_only ? k == CheckKind::Obstacle : isCollision(k);
+  };
+  // The collision violation furthest inside its margin (as verify() picks its worst).
+  const Violation* worst = nullptr;
   for (const Violation& v : r.violations)
-    if (isCollision(v.kind) && (!deepest || v.signed_distance < deepest->signed_distance))
-      deepest = &v;
-  if (deepest) {
+    if (wanted(v.kind) &&
+        (!worst || v.amount > worst->amount ||
+         (v.amount == worst->amount && v.signed_distance < worst->signed_distance)))
+      worst = &v;
+  if (worst) {
     f.valid = true;
-    f.t = deepest->t;
-    f.a = deepest->a;
-    f.b = deepest->b;
-    f.p_WA = deepest->p_WA;
-    f.p_WB = deepest->p_WB;
-    f.what = "deepest collision: " + pairName(f.a, f.b) + " signed distance " +
-             mm(deepest->signed_distance, 2) + " mm at t = " + formatFixed(f.t, 3) + " s";
+    f.t = worst->t;
+    f.a = worst->a;
+    f.b = worst->b;
+    f.p_WA = worst->p_WA;
+    f.p_WB = worst->p_WB;
+    f.what = std::string("worst ") + (obstacle_only ? "obstacle " : "") +
+             "collision: " + pairName(f.a, f.b) + " signed distance " +
+             mm(worst->signed_distance, 2) + " mm (" + mm(worst->amount, 2) +
+             " mm inside the margin) at t = " + formatFixed(f.t, 3) + " s";
     return f;
   }
-  if (!r.clearance.empty()) {
+  if (!obstacle_only && !r.clearance.empty()) {
     const auto it = std::min_element(r.clearance.begin(), r.clearance.end(),
                                      [](const ClearanceSample& x, const ClearanceSample& y) {
                                        return x.clearance < y.clearance;
@@ -191,15 +199,17 @@ FocusInstant worstClearance(const VerificationReport& r) {
              pairName(f.a, f.b) + " at t = " + formatFixed(f.t, 3) + " s";
     return f;
   }
-  const std::vector<std::size_t> c = closestPairs(r, 1);
-  if (!c.empty()) {
-    const PairResult& p = r.pairs[c.front()];
+  for (std::size_t i : closestPairs(r, r.pairs.size())) {
+    const PairResult& p = r.pairs[i];
+    if (!wanted(p.kind) || !std::isfinite(p.min_distance)) continue;
     f.valid = true;
     f.t = p.t_min;
     f.a = p.a;
     f.b = p.b;
-    f.what = "smallest clearance (distance - margin): " + mm(p.min_distance - p.margin, 2) +
-             " mm, " + pairName(f.a, f.b) + " at t = " + formatFixed(f.t, 3) + " s";
+    f.what = std::string("smallest ") + (obstacle_only ? "obstacle " : "") +
+             "clearance (distance - margin): " + mm(p.min_distance - p.margin, 2) + " mm, " +
+             pairName(f.a, f.b) + " at t = " + formatFixed(f.t, 3) + " s";
+    break;
   }
   return f;
 }
@@ -231,7 +241,7 @@ FocusInstant focusInstant(const VerificationReport& r) {
              " at t = " + formatFixed(v.t, 3) + " s";
     return f;
   }
-  return worstClearance(r);
+  return worstClearance(r, false);
 }
 
 std::vector<std::size_t> closestPairs(const VerificationReport& r, std::size_t n) {
@@ -274,8 +284,8 @@ std::string sagittalFigure(const ReportInput& in, const SampledPlan& sp) {
       bounds.add(p.ankle);
       bounds.add(p.toe);
       bounds.add(p.heel);
-      // A sole segment every 15 mm of ankle travel (the line segments of the paper's Fig. 8).
-      if (!last_sole.allFinite() || (p.ankle - last_sole).norm() > 0.015) {
+      // A sole segment every 25 mm of ankle travel (the line segments of the paper's Fig. 8).
+      if (!last_sole.allFinite() || (p.ankle - last_sole).norm() > 0.025) {
         ft.soles.emplace_back(p.toe, p.heel);
         last_sole = p.ankle;
       }
@@ -318,7 +328,7 @@ std::string sagittalFigure(const ReportInput& in, const SampledPlan& sp) {
     for (const auto& t : triangles)
       for (const Eigen::Vector3d& p : t.first) bounds.add(p);
   }
-  const FocusInstant worst = worstClearance(in.report);
+  const FocusInstant worst = worstClearance(in.report, true);
   std::vector<LegPoints> worst_legs;
   if (worst.valid) {
     const auto X_WL = sampler.poses(worst.t);
@@ -398,7 +408,7 @@ std::string sagittalFigure(const ReportInput& in, const SampledPlan& sp) {
   html += swatch(path_colour[0]) + "ankle path of the " + escapeXml(front.name) +
           " (front) foot, which steps first; " + swatch(path_colour[1]) + "ankle path of the " +
           escapeXml(rear.name) +
-          " (rear) foot; grey lines: the sole every 15 mm of ankle travel "
+          " (rear) foot; grey lines: the sole every 25 mm of ankle travel "
           "(paper Fig. 8); ";
   if (params)
     html +=
@@ -434,17 +444,29 @@ std::string clearanceFigure(const ReportInput& in) {
   std::map<std::pair<std::string, std::string>, std::size_t> colour_of;
   for (std::size_t i = 0; i < top.size(); ++i)
     colour_of[{r.pairs[top[i]].a, r.pairs[top[i]].b}] = i;
-  std::vector<double> values;
-  for (const ClearanceSample& c : r.clearance) values.push_back(c.clearance);
-  for (std::size_t i : top) values.push_back(r.pairs[i].min_distance - r.pairs[i].margin);
-  values.push_back(0);
-  Eigen::Vector2d yr = paddedRange(values, 0.08);
+  // y range: from the lowest value (and 0) up to a cap, so that the region near the margin is
+  // readable; larger values are drawn on the top edge.
+  double lowest = 0;
+  for (const ClearanceSample& c : r.clearance)
+    if (std::isfinite(c.clearance)) lowest = std::min(lowest, c.clearance);
+  for (std::size_t i : top)
+    if (std::isfinite(r.pairs[i].min_distance - r.pairs[i].margin))
+      lowest = std::min(lowest, r.pairs[i].min_distance - r.pairs[i].margin);
+  double highest = lowest;
+  for (const ClearanceSample& c : r.clearance)
+    if (std::isfinite(c.clearance)) highest = std::max(highest, c.clearance);
+  for (std::size_t i : top)
+    if (std::isfinite(r.pairs[i].min_distance - r.pairs[i].margin))
+      highest = std::max(highest, r.pairs[i].min_distance - r.pairs[i].margin);
+  const double cap = std::max(0.05, 3 * std::abs(lowest) + 0.01);
+  const bool capped = highest > cap;
+  const double y_hi = std::min(highest, cap), span = std::max(y_hi - lowest, 1e-3);
   PlotFrame f;
   f.x0 = in.plan.startTime();
   f.x1 = in.plan.endTime();
   if (!(f.x1 > f.x0)) f.x1 = f.x0 + 1;
-  f.y0 = yr[0] * 1000;
-  f.y1 = yr[1] * 1000;
+  f.y0 = (lowest - 0.06 * span) * 1000;
+  f.y1 = (y_hi + 0.06 * span) * 1000;
   f.left = 70;
   f.top = 10;
   f.width = 820;
@@ -454,34 +476,22 @@ std::string clearanceFigure(const ReportInput& in) {
   svg.axes(f, "t (s)", "distance - margin (mm)");
   svg.line(f.left, f.py(0), f.left + f.width, f.py(0), "margin-line");
   svg.text(f.left + f.width - 4, f.py(0) - 4, "margin", "margin-label", "end");
-  // The minimum over all pairs, coloured by the pair attaining it.
+  // The minimum over the pairs queried at each instant, one dot per instant (at most 3000, the
+  // minimum of each time bucket kept), coloured by the pair attaining it.
   std::vector<double> curve;
   for (const ClearanceSample& c : r.clearance) curve.push_back(c.clearance);
   const std::vector<std::size_t> keep = decimateKeepingMinima(curve, 3000);
-  std::vector<Eigen::Vector2d> run;
-  std::string run_style;
-  const auto flush = [&]() {
-    if (run.size() == 1)
-      svg.circle(run[0].x(), run[0].y(), 1.5, "dot", "fill:" + run_style.substr(7));
-    svg.polyline(run, "series", run_style);
-    run.clear();
-  };
+  std::map<std::string, std::vector<Eigen::Vector2d>> dots;  // colour -> pixels
   for (std::size_t k : keep) {
     const ClearanceSample& c = r.clearance[k];
+    if (!std::isfinite(c.clearance)) continue;
     const auto it = colour_of.find({c.a, c.b});
-    const std::string style =
-        std::string("stroke:") + (it == colour_of.end() ? "#999999" : paletteColour(it->second));
-    const Eigen::Vector2d p(f.px(c.t), f.py(c.clearance * 1000));
-    if (style != run_style && !run.empty()) {
-      const Eigen::Vector2d last = run.back();
-      run.push_back(p);  // join the segments
-      flush();
-      run.push_back(last);
-    }
-    run_style = style;
-    run.push_back(p);
+    const std::string colour = it == colour_of.end() ? "#9aa3ad" : paletteColour(it->second);
+    dots[colour].emplace_back(f.px(c.t), f.py(std::min(c.clearance, y_hi) * 1000));
   }
-  if (!run.empty()) flush();
+  if (dots.count("#9aa3ad")) svg.dots(dots["#9aa3ad"], "#9aa3ad", 2.5);  // grey first, below
+  for (const auto& [colour, pixels] : dots)
+    if (colour != "#9aa3ad") svg.dots(pixels, colour, 3.0);
   // Each close pair's minimum.
   for (std::size_t i = 0; i < top.size(); ++i) {
     const PairResult& p = r.pairs[top[i]];
@@ -489,19 +499,23 @@ std::string clearanceFigure(const ReportInput& in) {
     if (!std::isfinite(c)) continue;
     svg.beginGroup(pairName(p.a, p.b) + ": minimum " + mm(c, 2) +
                    " mm at t = " + formatFixed(p.t_min, 3) + " s");
-    svg.circle(f.px(p.t_min), f.py(c * 1000), 4.5, "pair-min",
+    svg.circle(f.px(p.t_min), f.py(std::min(c, y_hi) * 1000), 4.5, "pair-min",
                std::string("stroke:") + paletteColour(i));
     svg.endGroup();
   }
-  std::string html = "<figure>" + svg.str() +
-                     "<figcaption>The curve is the smallest distance minus margin over all "
-                     "pairs at each instant the verifier queried (" +
-                     std::to_string(r.clearance.size()) +
-                     " instants), coloured by the pair attaining it (grey: a pair outside the "
-                     "closest 8); circles mark each close pair's own minimum. The report keeps "
-                     "the minimum over pairs per instant and each pair's minimum, not a full "
-                     "time series per pair. Shaded bands: support phases (grey double, blue "
-                     "right foot, green left foot).</figcaption></figure>";
+  std::string html =
+      "<figure>" + svg.str() +
+      "<figcaption>Each dot is the smallest distance minus margin over the "
+      "pairs the verifier queried at one instant (" +
+      std::to_string(r.clearance.size()) +
+      " instants; the verifier queries a pair only where its bound does not "
+      "certify the interval, so far-apart pairs have few dots), coloured by the "
+      "pair attaining it (grey: a pair outside the closest 8); circles mark each "
+      "close pair's own minimum. The report keeps this minimum per instant and "
+      "each pair's minimum, not a full time series per pair." +
+      (capped ? " Values above " + mm(y_hi, 0) + " mm are drawn on the top edge." : std::string()) +
+      " Shaded bands: support phases (grey double, blue "
+      "right foot, green left foot).</figcaption></figure>";
   html +=
       "<table class=\"data\"><thead><tr><th></th><th>pair</th><th>kind</th><th>min distance "
       "(mm)</th><th>margin (mm)</th><th>clearance (mm)</th><th>at t (s)</th><th>certified "
@@ -544,18 +558,26 @@ std::string balanceFigures(const ReportInput& in, const SampledPlan& sp) {
       ys.push_back(p.y());
     }
   }
+  // The view fits the polygons and the CoM; the ZMP can leave the support polygon by far (or be
+  // undefined when the vertical force vanishes), so its points are clamped to the view's edge.
   for (const BalanceSample& b : r.balance) {
     xs.push_back(b.com_xy.x());
     ys.push_back(b.com_xy.y());
-    xs.push_back(b.zmp_xy.x());
-    ys.push_back(b.zmp_xy.y());
   }
   std::string html;
   if (xs.empty()) {
     html += "<p class=\"note\">No balance data.</p>";
   } else {
-    const Eigen::Vector2d xr = paddedRange(xs, 0.08), yr = paddedRange(ys, 0.08);
+    Eigen::Vector2d xr = paddedRange(xs, 0.0), yr = paddedRange(ys, 0.0);
+    xr += Eigen::Vector2d(-0.08, 0.08);
+    yr += Eigen::Vector2d(-0.08, 0.08);
     const PlotFrame f = equalAspectFrame(xr[0], xr[1], yr[0], yr[1], 820, 380, 70, 10);
+    bool clamped = false;
+    const auto clampedPx = [&](const Eigen::Vector2d& p) {
+      const Eigen::Vector2d c(std::clamp(p.x(), f.x0, f.x1), std::clamp(p.y(), f.y0, f.y1));
+      if (c != p) clamped = true;
+      return Eigen::Vector2d(f.px(c.x()), f.py(c.y()));
+    };
     Svg svg(f.left + f.width + 20, f.top + f.height + 45,
             "Top view: CoM and ZMP against the support polygons");
     svg.axes(f, "x (m)", "y (m)");
@@ -572,10 +594,10 @@ std::string balanceFigures(const ReportInput& in, const SampledPlan& sp) {
     const std::vector<std::size_t> keep = decimateKeepingMinima(com_margin, 2000);
     std::vector<Eigen::Vector2d> com_px, zmp_px;
     for (std::size_t k : keep) {
-      com_px.push_back({f.px(r.balance[k].com_xy.x()), f.py(r.balance[k].com_xy.y())});
-      zmp_px.push_back({f.px(r.balance[k].zmp_xy.x()), f.py(r.balance[k].zmp_xy.y())});
+      if (r.balance[k].com_xy.allFinite()) com_px.push_back(clampedPx(r.balance[k].com_xy));
+      if (r.balance[k].zmp_xy.allFinite()) zmp_px.push_back(clampedPx(r.balance[k].zmp_xy));
     }
-    svg.polyline(zmp_px, "series", std::string("stroke:") + paletteColour(3));
+    svg.dots(zmp_px, paletteColour(3), 2.5);  // dots: the ZMP can jump
     svg.polyline(com_px, "series", std::string("stroke:") + paletteColour(0));
     if (!r.balance.empty()) {
       const auto worst =
@@ -583,17 +605,27 @@ std::string balanceFigures(const ReportInput& in, const SampledPlan& sp) {
       const BalanceSample& b = r.balance[static_cast<std::size_t>(worst)];
       svg.beginGroup("smallest margin at t = " + formatFixed(b.t, 3) + " s: CoM " +
                      mm(b.com_margin) + " mm, ZMP " + mm(b.zmp_margin) + " mm");
-      svg.circle(f.px(b.com_xy.x()), f.py(b.com_xy.y()), 4.5, "worst-point");
-      svg.circle(f.px(b.zmp_xy.x()), f.py(b.zmp_xy.y()), 4.5, "worst-point");
+      if (b.com_xy.allFinite()) {
+        const Eigen::Vector2d c = clampedPx(b.com_xy);
+        svg.circle(c.x(), c.y(), 4.5, "worst-point");
+      }
+      if (b.zmp_xy.allFinite()) {
+        const Eigen::Vector2d z = clampedPx(b.zmp_xy);
+        svg.circle(z.x(), z.y(), 4.5, "worst-point");
+      }
       svg.endGroup();
     }
     html += "<figure>" + svg.str() + "<figcaption>" + swatch(paletteColour(0)) +
-            "CoM ground projection, " + swatch(paletteColour(3)) + "ZMP (report.balance, " +
-            std::to_string(r.balance.size()) +
+            "CoM ground projection (line), " + swatch(paletteColour(3)) +
+            "ZMP (dots; report.balance, " + std::to_string(r.balance.size()) +
             " samples); polygons: the support polygon of each support interval (hull of the "
             "supporting soles from FK at the interval's middle; grey double support, blue right "
             "foot, green left foot); red circles: the sample with the smallest "
-            "margin.</figcaption></figure>";
+            "margin." +
+            (clamped ? " Points outside the view (the ZMP far outside the polygon, or "
+                       "undefined) are drawn on its edge."
+                     : std::string()) +
+            "</figcaption></figure>";
   }
   if (!r.balance.empty()) {
     std::vector<double> vals = {0};
@@ -603,12 +635,25 @@ std::string balanceFigures(const ReportInput& in, const SampledPlan& sp) {
       vals.push_back(b.com_margin * 1000);
       vals.push_back(b.zmp_margin * 1000);
     }
+    // Margins far outside (the ZMP can be metres away, or undefined) are drawn on the bottom
+    // edge: the view keeps at most 100 mm below the required margin.
+    const double floor_mm = required * 1000 - 100;
+    for (double& v : vals) v = std::max(v, floor_mm);
     const Eigen::Vector2d yr = paddedRange(vals, 0.08);
     PlotFrame f;
     f.x0 = plan.startTime();
     f.x1 = plan.endTime() > plan.startTime() ? plan.endTime() : plan.startTime() + 1;
     f.y0 = yr[0];
     f.y1 = yr[1];
+    bool clipped = false;
+    const auto marginPx = [&](double t, double margin) {
+      double v = margin * 1000;
+      if (!(v >= floor_mm)) {  // also NaN
+        v = floor_mm;
+        clipped = true;
+      }
+      return Eigen::Vector2d(f.px(t), f.py(std::min(v, f.y1)));
+    };
     f.left = 70;
     f.top = 10;
     f.width = 820;
@@ -624,8 +669,8 @@ std::string balanceFigures(const ReportInput& in, const SampledPlan& sp) {
     const std::vector<std::size_t> keep = decimateKeepingMinima(m, 2000);
     std::vector<Eigen::Vector2d> com_px, zmp_px;
     for (std::size_t k : keep) {
-      com_px.push_back({f.px(r.balance[k].t), f.py(r.balance[k].com_margin * 1000)});
-      zmp_px.push_back({f.px(r.balance[k].t), f.py(r.balance[k].zmp_margin * 1000)});
+      com_px.push_back(marginPx(r.balance[k].t, r.balance[k].com_margin));
+      zmp_px.push_back(marginPx(r.balance[k].t, r.balance[k].zmp_margin));
     }
     svg.polyline(zmp_px, "series", std::string("stroke:") + paletteColour(3));
     svg.polyline(com_px, "series", std::string("stroke:") + paletteColour(0));
@@ -633,8 +678,11 @@ std::string balanceFigures(const ReportInput& in, const SampledPlan& sp) {
             swatch(paletteColour(3)) +
             "ZMP margin: signed distance inside the support polygon "
             "(negative outside). Minimum CoM margin " +
-            mm(r.min_com_margin) + " mm, minimum ZMP margin " + mm(r.min_zmp_margin) +
-            " mm.</figcaption></figure>";
+            mm(r.min_com_margin) + " mm, minimum ZMP margin " + mm(r.min_zmp_margin) + " mm." +
+            (clipped ? " Margins below " + formatFixed(floor_mm, 0) +
+                           " mm (or undefined) are drawn on the bottom edge."
+                     : std::string()) +
+            "</figcaption></figure>";
   }
   (void)sp;
   return html;

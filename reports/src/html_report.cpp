@@ -30,6 +30,21 @@ bool isCollision(CheckKind k) {
 
 std::string parts(const Violation& v) { return v.b.empty() ? v.a : v.a + " / " + v.b; }
 
+/** How far beyond the limit, in the unit of the check. */
+std::string amountText(const Violation& v) {
+  switch (v.kind) {
+    case CheckKind::JointPosition:
+      return formatFixed(v.amount, 5) + " rad";
+    case CheckKind::JointVelocity:
+      return formatFixed(v.amount, 5) + " rad/s";
+    case CheckKind::Stance:
+    case CheckKind::Kinematics:
+      return formatNumber(v.amount) + " (m or rad: see detail)";
+    default:
+      return mm(v.amount, 3) + " mm";
+  }
+}
+
 const char* kCss = R"CSS(
 body { font-family: system-ui, -apple-system, "Segoe UI", Roboto, "DejaVu Sans", sans-serif;
        margin: 0; color: #1d232a; background: #fbfcfd; }
@@ -68,7 +83,8 @@ svg .tri-rear { fill: #138a8a; fill-opacity: 0.35; stroke: #138a8a; }
 svg .cp-label { font-size: 10px; fill: #1d232a; }
 svg .worst-point { fill: none; stroke: #d62728; stroke-width: 2; }
 svg .worst-link { stroke: #d62728; stroke-width: 2; }
-svg .series { fill: none; stroke-width: 1.6; } svg .pair-min { fill: #fff; stroke-width: 2.5; }
+svg .series { fill: none; stroke-width: 1.6; }
+svg .dots { fill: none; stroke-linecap: round; } svg .pair-min { fill: #fff; stroke-width: 2.5; }
 svg .margin-line { stroke: #d62728; stroke-dasharray: 6 4; stroke-width: 1.3; }
 svg .margin-label { font-size: 10px; fill: #d62728; }
 svg .limit-line { stroke: #d62728; stroke-dasharray: 4 3; stroke-width: 1.2; }
@@ -189,9 +205,9 @@ std::string factsSection(const ReportInput& in, const SampledPlan& sp) {
          esc(std::string(toString(v.kind)) + " " + parts(v) + " at t = " + formatFixed(v.t, 4) +
              " s: " +
              (isCollision(v.kind) ? "signed distance " + mm(v.signed_distance, 3) + " mm"
-                                  : "beyond the limit by " + formatNumber(v.amount))));
+                                  : "beyond the limit by " + amountText(v))));
   }
-  const FocusInstant w = worstClearance(r);
+  const FocusInstant w = worstClearance(r, false);
   if (w.valid) fact("least clearance", esc(w.what));
   fact("balance", "minimum CoM margin " + mm(r.min_com_margin) + " mm, minimum ZMP margin " +
                       mm(r.min_zmp_margin) + " mm (" + std::to_string(r.balance.size()) +
@@ -239,10 +255,7 @@ std::string anchorsSection(const ReportInput& in) {
        "eq. (3)"});
   h += row({"step length s_l", p ? mm(p->step_length) + " mm" : "not recorded",
             "eq. (2): s_l = s_vo1 + λ (s_vo2 − s_vo1)"});
-  h += row({"λ in eq. (2)",
-            "not recorded in the plan (the planner's default is documented in "
-            "planner/README.md)",
-            "0.1"});
+  h += row({"λ in eq. (2)", "not recorded in the plan (StepOverParameters has no λ)", "0.1"});
   std::string waist = p ? mm(p->waist_height) + " mm (constant)" : "not recorded";
   if (p && p->p0) waist += "; raised to " + mm(p->p0->z()) + " mm mid Phase 2";
   h += row({"waist height", waist,
@@ -283,7 +296,7 @@ std::string violationsSection(const VerificationReport& r) {
     if (rows++ >= kMaxTableRows) return;
     const bool c = isCollision(v.kind);
     h += row({status, toString(v.kind), formatFixed(v.t, 4), esc(parts(v)),
-              c ? mm(v.signed_distance, 3) : "—", formatNumber(v.amount), c ? point(v.p_WA) : "—",
+              c ? mm(v.signed_distance, 3) : "—", amountText(v), c ? point(v.p_WA) : "—",
               c ? point(v.p_WB) : "—", v.decided_exactly ? "yes" : "no", esc(v.detail)},
              cls);
   };
@@ -446,7 +459,10 @@ std::string renderHtml(const ReportInput& in, std::string* three_js_used) {
   h += "<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; "
        "script-src 'unsafe-inline'; style-src 'unsafe-inline'; img-src data: blob:\">\n";
   h += "<title>" + esc(in.title) + " — " + verdictText(in.report.verdict) + "</title>\n";
-  h += "<style>" + std::string(kCss) + "</style>\n</head>\n<body data-view3d=\"pending\">\n";
+  // data-view3d: "pending" until the 3D viewer script runs and sets "ok", "no-webgl", ...;
+  // "unavailable" when the page has no 3D view.
+  h += "<style>" + std::string(kCss) + "</style>\n</head>\n<body data-view3d=\"" +
+       (three_used.empty() ? "unavailable" : "pending") + "\">\n";
   h += bannerSection(in);
   h += "<main>\n<h1>" + esc(in.title) + "</h1>\n";
   h += "<nav><a href=\"#facts\">Summary</a><a href=\"#anchors\">Parameters</a><a "

@@ -136,7 +136,8 @@ const char* const kViewerJs = R"JS(
     for (var i = 0; i < s.length; ++i) u[i] = s.charCodeAt(i);
     return u.buffer;
   }
-  var colours = { violation: 0xd62728, undecided: 0xff7f0e, closest: 0xf2b01e, none: 0xb9c2cc };
+  var colours = { worst: 0xc81e1e, violation: 0xf0a0a0, undecided: 0xff7f0e, closest: 0xf2b01e,
+                  none: 0xb9c2cc };
   var meshes = data.links.map(function (l) {
     var g = new THREE.BufferGeometry();
     g.setAttribute('position', new THREE.BufferAttribute(new Float32Array(bytes(l.positions)), 3));
@@ -261,9 +262,11 @@ std::string scene3dSection(const ReportInput& in, const PlanSampler& sampler,
     if (isCollision(v.kind)) highlight[v.a] = highlight[v.b] = "undecided";
   for (const Violation& v : r.violations)
     if (isCollision(v.kind)) highlight[v.a] = highlight[v.b] = "violation";
+  if (r.worst_violation && isCollision(r.worst_violation->kind))
+    highlight[r.worst_violation->a] = highlight[r.worst_violation->b] = "worst";
   const FocusInstant focus = focusInstant(r);
   if (highlight.empty()) {
-    const FocusInstant closest = worstClearance(r);
+    const FocusInstant closest = worstClearance(r, false);
     if (closest.valid) highlight[closest.a] = highlight[closest.b] = "closest";
   }
   json data;
@@ -365,8 +368,9 @@ std::string scene3dSection(const ReportInput& in, const PlanSampler& sampler,
           std::to_string(shown.size()) + " links, " + std::to_string(times.size()) +
           " frames (every " + formatFixed(period * 1000, 1) + " ms" +
           (focus_inserted ? " and the focus instant" : "") +
-          ", FK of plan.state). Drag to turn, wheel to zoom. Red: links in a collision "
-          "violation; orange: undecided; amber: the closest pair when there is no violation. "
+          ", FK of plan.state). Drag to turn, wheel to zoom. Red: the worst violation's links; "
+          "pink: links in other collision violations; orange: undecided; amber: the closest "
+          "pair when there is no violation. "
           "Three.js r" +
           escapeXml(threeRevision(three)) + " (MIT licence) is inlined.</p>\n";
   html += "<script type=\"application/json\" id=\"scene3d-data\">" + jsonForScript(data.dump()) +

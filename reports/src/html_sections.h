@@ -36,10 +36,10 @@ struct FocusInstant {
 };
 FocusInstant focusInstant(const VerificationReport& report);
 
-/** The collision case with the least clearance: the deepest collision violation (with
- *  witnesses), else the smallest report.clearance sample, else the pair with the smallest
- *  min_distance - margin. */
-FocusInstant worstClearance(const VerificationReport& report);
+/** The collision case with the least clearance (obstacle pairs only when `obstacle_only`): the
+ *  collision violation furthest inside its margin (with witnesses), else (all kinds only) the
+ *  smallest report.clearance sample, else the pair with the smallest min_distance - margin. */
+FocusInstant worstClearance(const VerificationReport& report, bool obstacle_only);
 
 /** The closest pairs by min_distance - margin (at most n), as indices into report.pairs. */
 std::vector<std::size_t> closestPairs(const VerificationReport& report, std::size_t n);

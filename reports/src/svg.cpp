@@ -107,6 +107,15 @@ void Svg::circle(double x, double y, double r, const std::string& cls, const std
           attrs(cls, style) + "/>\n";
 }
 
+void Svg::dots(const std::vector<Eigen::Vector2d>& pixels, const std::string& colour, double size) {
+  std::string d;
+  for (const Eigen::Vector2d& p : pixels)
+    if (p.allFinite()) d += "M" + f2(p.x()) + " " + f2(p.y()) + "h0";
+  if (d.empty()) return;
+  out_ += "<path d=\"" + d + "\" class=\"dots\" style=\"stroke:" + escapeXml(colour) +
+          ";stroke-width:" + f2(size) + "\"/>\n";
+}
+
 void Svg::text(double x, double y, const std::string& text, const std::string& cls,
                const char* anchor) {
   out_ += "<text x=\"" + f2(x) + "\" y=\"" + f2(y) + "\" text-anchor=\"" + anchor + "\"" +

@@ -36,6 +36,8 @@ class Svg {
   void rect(double x, double y, double w, double h, const std::string& cls,
             const std::string& style = {});
   void circle(double x, double y, double r, const std::string& cls, const std::string& style = {});
+  /** Round dots of diameter `size` px in one colour, as a single path. */
+  void dots(const std::vector<Eigen::Vector2d>& pixels, const std::string& colour, double size);
   /** anchor: "start", "middle" or "end". */
   void text(double x, double y, const std::string& text, const std::string& cls,
             const char* anchor = "start");

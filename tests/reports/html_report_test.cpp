@@ -126,8 +126,28 @@ TEST(HtmlReport, SagittalFigureHasObstacleTrianglesAndLegsAtPhaseBoundaries) {
   EXPECT_EQ(count(fig, "class=\"path\""), 2u);
   EXPECT_EQ(count(fig, "class=\"leg-worst\""), 2u);
   EXPECT_EQ(count(fig, "class=\"worst-point\""), 2u);
-  EXPECT_NE(fig.find("deepest collision: RLEG_LINK3 / obstacle signed distance -2.10 mm at t = "
-                     "0.750 s"),
+  EXPECT_NE(fig.find("worst obstacle collision: RLEG_LINK3 / obstacle signed distance -2.10 mm "
+                     "(12.10 mm inside the margin) at t = 0.750 s"),
+            std::string::npos);
+}
+
+TEST(HtmlReport, SagittalFigureMarksTheWorstObstacleClearanceNotASelfCollision) {
+  // A self-collision further inside its margin than the obstacle collision: the sagittal
+  // figure (legs against the obstacle) still marks the obstacle collision, while the summary's
+  // least clearance names the self-collision.
+  ReportFixture f = makeReportFixture();
+  Violation self = f.report.undecided.front();
+  self.signed_distance = -0.02;
+  self.amount = 0.025;
+  f.report.violations.push_back(self);
+  const std::string html =
+      reportToHtml({f.report, f.plan, f.model, f.profile, f.scene, "t", withoutThree()});
+  const std::size_t begin = html.find("<section id=\"sagittal\">");
+  const std::string fig = html.substr(begin, html.find("</section>", begin) - begin);
+  EXPECT_NE(fig.find("worst obstacle collision: RLEG_LINK3 / obstacle"), std::string::npos);
+  EXPECT_EQ(fig.find("RLEG_LINK2 / LLEG_LINK2"), std::string::npos);
+  EXPECT_NE(html.find("<dt>least clearance</dt><dd>worst collision: RLEG_LINK2 / LLEG_LINK2 "
+                      "signed distance -20.00 mm"),
             std::string::npos);
 }
 
@@ -287,10 +307,10 @@ TEST(HtmlReport, ThreeDViewEmbedsMeshesOncePerLinkAndPosesPerFrame) {
   EXPECT_EQ(t.size(), 102u);
   EXPECT_EQ(data["poses"].get<std::string>().size(), (t.size() * with_meshes * 28 + 2) / 3 * 4);
   EXPECT_DOUBLE_EQ(t[data["start"].get<std::size_t>()].get<double>(), 0.75);
-  // Highlights: the collision's links red, the undecided pair orange.
+  // Highlights: the worst violation's link, the undecided pair; the others plain.
   std::map<std::string, std::string> h;
   for (const auto& l : data["links"]) h[l["name"]] = l["highlight"];
-  EXPECT_EQ(h["RLEG_LINK3"], "violation");
+  EXPECT_EQ(h["RLEG_LINK3"], "worst");
   EXPECT_EQ(h["RLEG_LINK2"], "undecided");
   EXPECT_EQ(h["LLEG_LINK2"], "undecided");
   EXPECT_EQ(h["RLEG_LINK5"], "none");

@@ -5,6 +5,7 @@
 
 #include <clearstep/planner/plan_io.h>
 #include <clearstep/reports/json_report.h>
+#include <clearstep/reports/report_directory.h>
 #include <clearstep/verify/verify.h>
 
 #include <algorithm>
@@ -24,6 +25,7 @@ struct VerifyArgs {
   std::string obstacle;
   double obstacle_x = std::numeric_limits<double>::quiet_NaN();
   std::string json;
+  std::string report_dir;
   VerifyOptions options;
 };
 
@@ -131,6 +133,10 @@ void addVerifyCommand(CLI::App& app, int* exit_code) {
       ->capture_default_str();
   cmd->add_option("--threads", o.threads, "Worker threads")->capture_default_str();
   cmd->add_option("--json", a->json, "Write the full report as JSON to this file");
+  cmd->add_option("--report", a->report_dir,
+                  "Write the safety report into this directory: index.html (self-contained), "
+                  "samples.csv, pairs.csv, violations.csv, report.json, junit.xml "
+                  "(see reports/README.md)");
   cmd->callback([a, exit_code] {
     const LoadedRobot robot = loadSelectedRobot(a->robot);
     if (!robot.profile)
@@ -147,6 +153,11 @@ void addVerifyCommand(CLI::App& app, int* exit_code) {
     if (!a->json.empty()) {
       writeFileAtomically(a->json, reportToJson(report));
       std::cout << "report: " << a->json << "\n";
+    }
+    if (!a->report_dir.empty()) {
+      writeReportDirectory(a->report_dir, ReportInput{report, plan, robot.model, *robot.profile,
+                                                      scene, "clearstep verify " + a->plan});
+      std::cout << "report: " << a->report_dir << "/index.html\n";
     }
     *exit_code = exitCodeOf(report.verdict);
   });
