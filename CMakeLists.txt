@@ -34,6 +34,7 @@ target_compile_options(clearstep_warnings INTERFACE
 # Where the bundled data lives, for the command line's defaults and the tests.
 set(CLEARSTEP_SOURCE_MESHES_DIR "${CMAKE_CURRENT_SOURCE_DIR}/meshes")
 set(CLEARSTEP_INSTALL_MESHES_DIR "${CMAKE_INSTALL_FULL_DATADIR}/clearstep/meshes")
+set(CLEARSTEP_MESHES_RELDIR "${CMAKE_INSTALL_DATADIR}/clearstep/meshes")
 
 add_subdirectory(geometry)
 add_subdirectory(planner)
@@ -46,7 +47,8 @@ install(EXPORT clearstepTargets NAMESPACE clearstep::
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/clearstep)
 configure_package_config_file(clearstepConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/clearstepConfig.cmake
-  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/clearstep)
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/clearstep
+  PATH_VARS CLEARSTEP_MESHES_RELDIR)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/clearstepConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/clearstepConfig.cmake

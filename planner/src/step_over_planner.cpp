@@ -116,6 +116,7 @@ void validateStepOverOptions(const StepOverOptions& o) {
       !(o.p0.p0_time_fraction < 1))
     bad("p0.p0_time_fraction", o.p0.p0_time_fraction, "must be in (0, 1)");
   nonNegative("balance_margin", o.balance_margin);
+  nonNegative("upper_body_smoothing", o.upper_body_smoothing);
   if (o.max_attempts < 1) bad("max_attempts", o.max_attempts, "must be >= 1");
   validateUpperBodyBalanceOptions(o.balance);
 }
@@ -204,8 +205,9 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
   motion.rear_y = rear_leg.foot_y;
   const PhaseTimes& T = motion.times;
   const std::vector<double> grid = detail::timeGrid(T, o.waypoint_period);
-  std::size_t phase2_index = 0;
+  std::size_t phase2_index = 0, phase3_index = 0;
   while (grid[phase2_index] < T.phase2_start) ++phase2_index;
+  while (grid[phase3_index] < T.phase3_start) ++phase3_index;
 
   detail::CheckContext ctx;
   ctx.robot = &robot;
@@ -296,7 +298,7 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
                                          rear.foot.knots[1], rear.foot.knots[2]};
 
     // Steps 12 and 14: IK of both legs and the checks at every waypoint and control point.
-    Failure f = detail::checkMotion(ctx, motion, grid, 0, control_times, samples);
+    Failure f = detail::checkMotion(ctx, motion, grid, 0, grid.size(), control_times, samples);
     S.p0_used = false;
     S.p0_raise = 0;
     double raise = 0;
@@ -325,7 +327,12 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
             makeP0WaistTrajectory(p4, p0, p1p, T.phase2_start, o.durations.phase2, o.p0);
         log.push_back({tried + ", p0 raised " + fmt(raise - o.p0_raise_step) + " m", before,
                        "step 13: p0 raised to " + fmt(raise) + " m above the waist line"});
-        f = detail::checkMotion(ctx, motion, grid, phase2_index, control_times, samples);
+        // Phase 2 first (only it changed), then the rest once Phase 2 passes.
+        f = detail::checkMotion(ctx, motion, grid, phase2_index, phase3_index + 1, control_times,
+                                samples);
+        if (!f)
+          f = detail::checkMotion(ctx, motion, grid, phase3_index, grid.size(), control_times,
+                                  samples);
       }
       if (!f) {
         S.p0_used = true;

@@ -265,10 +265,12 @@ Failure phase2EndCheck(const CheckContext& ctx, const Motion& m, const Eigen::Ve
 }
 
 Failure checkMotion(const CheckContext& ctx, const Motion& motion, const std::vector<double>& times,
-                    std::size_t from, const std::vector<double>& control_times,
+                    std::size_t from, std::size_t to, const std::vector<double>& control_times,
                     std::vector<Sample>& samples) {
   samples.resize(times.size());
-  for (std::size_t i = from; i < times.size(); ++i) {
+  to = std::min(to, times.size());
+  if (from >= to) return {};
+  for (std::size_t i = from; i < to; ++i) {
     if (i > 0) {  // warm start for a numeric IK
       samples[i].front.q = samples[i - 1].front.q;
       samples[i].rear.q = samples[i - 1].rear.q;
@@ -277,7 +279,7 @@ Failure checkMotion(const CheckContext& ctx, const Motion& motion, const std::ve
   }
   Sample extra;
   for (double t : control_times) {
-    if (from < times.size() && t < times[from]) continue;
+    if (t < times[from] || t > times[to - 1]) continue;
     extra.front.q = samples[from].front.q;
     extra.rear.q = samples[from].rear.q;
     if (Failure f = evaluateSample(ctx, motion, t, extra)) {
@@ -461,25 +463,10 @@ BalancePass balancePass(const CheckContext& ctx, const Motion& m,
   configuration(samples[0], q);
   Eigen::Vector3d com = balancer.centerOfMass(translation(samples[0].p_WB), q);
   const Eigen::Vector2d c_start = com.head<2>();
-  out.min_margin = std::numeric_limits<double>::infinity();
+  // The resolved momentum control pass.
   for (std::size_t k = 0; k < n; ++k) {
     const Sample& s = samples[k];
     out.q[k] = q;
-    out.com[k] = com;
-    const double margin = polygonMargin(com.head<2>(), polygons[static_cast<std::size_t>(s.part)]);
-    out.min_margin = std::min(out.min_margin, margin);
-    if (margin < o.balance_margin && !out.failure) {
-      out.failure.kind = FailKind::Balance;
-      out.failure.t = s.t;
-      out.failure.part = s.part;
-      out.failure.where = s.part == kPhase1   ? m.rear_leg->name
-                          : s.part == kPhase3 ? m.front_leg->name
-                                              : "double";
-      out.failure.message = "balance: the CoM ground projection (" + fmt(com.x()) + ", " +
-                            fmt(com.y()) + ") m is " + fmt(margin * 1000, 1) +
-                            " mm inside the support polygon (required " +
-                            fmt(o.balance_margin * 1000, 1) + " mm) at " + at(s.t, s.part);
-    }
     if (k + 1 == n) break;
     Eigen::Vector2d target;
     switch (s.part) {
@@ -504,6 +491,55 @@ BalancePass balancePass(const CheckContext& ctx, const Motion& m,
     const Eigen::Isometry3d X_WB = translation(next.p_WB);
     balancer.step(X_WB, q, com.head<2>(), target, next.t - s.t, robot.q_stand);
     com = balancer.centerOfMass(X_WB, q);
+  }
+
+  // Smoothing (decision, StepOverOptions::upper_body_smoothing): a moving average over about
+  // upper_body_smoothing / period waypoints, applied twice (a triangular window), per upper-body
+  // joint, ends held. Averages of positions inside the joint boxes stay inside them.
+  const double period = (samples.back().t - samples.front().t) / static_cast<double>(n - 1);
+  const auto half = static_cast<std::ptrdiff_t>(std::lround(0.5 * o.upper_body_smoothing / period));
+  if (half > 0) {
+    const auto N = static_cast<std::ptrdiff_t>(n);
+    std::vector<double> a(n), b(n);
+    auto box = [&](const std::vector<double>& in, std::vector<double>& res) {
+      double sum = 0;
+      auto at_clamped = [&](std::ptrdiff_t i) {
+        return in[static_cast<std::size_t>(std::clamp<std::ptrdiff_t>(i, 0, N - 1))];
+      };
+      for (std::ptrdiff_t i = -half; i <= half; ++i) sum += at_clamped(i);
+      for (std::ptrdiff_t k = 0; k < N; ++k) {
+        res[static_cast<std::size_t>(k)] = sum / static_cast<double>(2 * half + 1);
+        sum += at_clamped(k + half + 1) - at_clamped(k - half);
+      }
+    };
+    for (int qi : balancer.qIndices()) {
+      for (std::size_t k = 0; k < n; ++k) a[k] = out.q[k][qi];
+      box(a, b);
+      box(b, a);
+      for (std::size_t k = 0; k < n; ++k) out.q[k][qi] = a[k];
+    }
+  }
+
+  // The balance check on the final motion: the exact CoM at every waypoint.
+  out.min_margin = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < n; ++k) {
+    const Sample& s = samples[k];
+    const Eigen::Vector3d c = balancer.centerOfMass(translation(s.p_WB), out.q[k]);
+    out.com[k] = c;
+    const double margin = polygonMargin(c.head<2>(), polygons[static_cast<std::size_t>(s.part)]);
+    out.min_margin = std::min(out.min_margin, margin);
+    if (margin < o.balance_margin && !out.failure) {
+      out.failure.kind = FailKind::Balance;
+      out.failure.t = s.t;
+      out.failure.part = s.part;
+      out.failure.where = s.part == kPhase1   ? m.rear_leg->name
+                          : s.part == kPhase3 ? m.front_leg->name
+                                              : "double";
+      out.failure.message = "balance: the CoM ground projection (" + fmt(c.x()) + ", " +
+                            fmt(c.y()) + ") m is " + fmt(margin * 1000, 1) +
+                            " mm inside the support polygon (required " +
+                            fmt(o.balance_margin * 1000, 1) + " mm) at " + at(s.t, s.part);
+    }
   }
   return out;
 }

@@ -77,10 +77,11 @@ Failure evaluateSample(const CheckContext& ctx, const Motion& motion, double t, 
 Failure phase2EndCheck(const CheckContext& ctx, const Motion& motion, const Eigen::Vector3d& p,
                        double s_l, const char* label, double t, int part);
 
-/** Evaluates and checks the waypoints from index `from` on (storing them in samples[i]), then
- *  the extra instants `control_times` (control points; not stored). The first failure, or none. */
+/** Evaluates and checks the waypoints [from, to) (storing them in samples[i]), then the extra
+ *  instants `control_times` (control points; not stored) that fall in [times[from],
+ *  times[to - 1]]. The first failure, or none. */
 Failure checkMotion(const CheckContext& ctx, const Motion& motion, const std::vector<double>& times,
-                    std::size_t from, const std::vector<double>& control_times,
+                    std::size_t from, std::size_t to, const std::vector<double>& control_times,
                     std::vector<Sample>& samples);
 
 /** The swing foot of one single-support phase (steps 5-9, with the waist of step 10). */

@@ -249,20 +249,43 @@ void poseLeg(const RobotProfile& profile, const LegData& leg,
 
 namespace {
 
-/** Which part meets the closed rectangle r (bounding box, then exact predicates). */
-std::string partHitsRect(const PosedLeg& leg, const Rect2& rect, bool close_shank_gap) {
-  if (!boxesDisjoint(leg.thigh, rect) &&
-      segmentIntersectsRect(leg.thigh[0], leg.thigh[1], rect, Arithmetic::Exact))
-    return "thigh";
-  if (!boxesDisjoint(leg.shank, rect) && polygonIntersectsRect(leg.shank, rect, Arithmetic::Exact))
-    return "shank";
-  if (close_shank_gap && !boxesDisjoint(leg.gap, rect) &&
-      segmentIntersectsRect(leg.gap[0], leg.gap[1], rect, Arithmetic::Exact))
-    return "shank";
-  if (!boxesDisjoint(leg.foot, rect)) {
-    const std::vector<Point2> foot(leg.foot.begin(), leg.foot.end());
-    if (polygonIntersectsRect(foot, rect, Arithmetic::Exact)) return "foot";
+/** True when the closed segment meets the closed rectangle: bounding boxes (exact comparisons),
+ *  then the exact predicate. */
+bool segmentHits(const Point2& a, const Point2& b, const Rect2& r) {
+  if (std::max(a.x(), b.x()) < r.x_min || std::min(a.x(), b.x()) > r.x_max ||
+      std::max(a.y(), b.y()) < r.z_min || std::min(a.y(), b.y()) > r.z_max)
+    return false;
+  return segmentIntersectsRect(a, b, r, Arithmetic::Exact);
+}
+
+/** True when the closed polygon region meets the closed rectangle: some edge meets it, or the
+ *  rectangle lies inside the polygon (then its corner does). The same decision as
+ *  polygonIntersectsRect(), with every edge culled by its bounding box first. */
+template <class Points>
+bool polygonHits(const Points& pts, const Rect2& r) {
+  if (boxesDisjoint(pts, r)) return false;
+  const std::size_t n = pts.size();
+  for (std::size_t i = 0; i < n; ++i)
+    if (segmentHits(pts[i], pts[(i + 1) % n], r)) return true;
+  const Point2 corner(r.x_min, r.z_min);
+  double x0 = pts[0].x(), x1 = x0, z0 = pts[0].y(), z1 = z0;
+  for (const Point2& p : pts) {
+    x0 = std::min(x0, p.x());
+    x1 = std::max(x1, p.x());
+    z0 = std::min(z0, p.y());
+    z1 = std::max(z1, p.y());
   }
+  if (corner.x() < x0 || corner.x() > x1 || corner.y() < z0 || corner.y() > z1) return false;
+  const std::vector<Point2> poly(pts.begin(), pts.end());
+  return pointInPolygon(corner, poly, Arithmetic::Exact);
+}
+
+/** Which part meets the closed rectangle r (bounding boxes, then exact predicates). */
+std::string partHitsRect(const PosedLeg& leg, const Rect2& rect, bool close_shank_gap) {
+  if (segmentHits(leg.thigh[0], leg.thigh[1], rect)) return "thigh";
+  if (polygonHits(leg.shank, rect)) return "shank";
+  if (close_shank_gap && segmentHits(leg.gap[0], leg.gap[1], rect)) return "shank";
+  if (polygonHits(leg.foot, rect)) return "foot";
   return {};
 }
 
@@ -315,12 +338,33 @@ std::string legHitsObstacle(const PosedLeg& leg, const Rect2& rect, double clear
   return {};
 }
 
+namespace {
+
+/** Distance between the bounding box of pts and the rectangle: a lower bound of the distance of
+ *  the points' outline from it. */
+template <class Points>
+double boxDistance(const Points& pts, const Rect2& r) {
+  double x0 = pts[0].x(), x1 = x0, z0 = pts[0].y(), z1 = z0;
+  for (const Point2& p : pts) {
+    x0 = std::min(x0, p.x());
+    x1 = std::max(x1, p.x());
+    z0 = std::min(z0, p.y());
+    z1 = std::max(z1, p.y());
+  }
+  const double dx = std::max({r.x_min - x1, 0.0, x0 - r.x_max});
+  const double dz = std::max({r.z_min - z1, 0.0, z0 - r.z_max});
+  return std::hypot(dx, dz);
+}
+
+}  // namespace
+
 double legRectDistance(const PosedLeg& leg, const Rect2& rect, bool close_shank_gap) {
   if (!partHitsRect(leg, rect, close_shank_gap).empty()) return 0.0;
   double d = outlineRectDistance(leg.thigh, rect, false);
-  d = std::min(d, outlineRectDistance(leg.shank, rect, true));
+  if (boxDistance(leg.shank, rect) < d) d = std::min(d, outlineRectDistance(leg.shank, rect, true));
   if (close_shank_gap) d = std::min(d, outlineRectDistance(leg.gap, rect, false));
-  return std::min(d, outlineRectDistance(leg.foot, rect, true));
+  if (boxDistance(leg.foot, rect) < d) d = std::min(d, outlineRectDistance(leg.foot, rect, true));
+  return d;
 }
 
 double footLowestZ(const PosedLeg& leg) {

@@ -26,6 +26,9 @@ void validateUpperBodyBalanceOptions(const UpperBodyBalanceOptions& o) {
   nonNegative("damping", o.damping);
   nonNegative("posture_gain", o.posture_gain);
   nonNegative("limit_margin", o.limit_margin);
+  if (!std::isfinite(o.max_deviation) || !(o.max_deviation > 0))
+    throw std::invalid_argument("validateUpperBodyBalanceOptions(): max_deviation = " +
+                                num(o.max_deviation) + " rad must be finite and > 0");
   if (!std::isfinite(o.speed_fraction) || !(o.speed_fraction > 0) || o.speed_fraction > 1)
     throw std::invalid_argument("validateUpperBodyBalanceOptions(): speed_fraction = " +
                                 num(o.speed_fraction) + " must be in (0, 1]");
@@ -148,8 +151,9 @@ UpperBodyStep UpperBodyBalancer::step(const Eigen::Isometry3d& X_WB, Eigen::Vect
   std::vector<double> lo(n), hi(n);
   for (std::size_t i = 0; i < n; ++i) {
     const double qi = q[q_index_[i]];
-    lo[i] = lower_[i] + options_.limit_margin - qi;
-    hi[i] = upper_[i] - options_.limit_margin - qi;
+    const double rest = q_rest[q_index_[i]];
+    lo[i] = std::max(lower_[i] + options_.limit_margin, rest - options_.max_deviation) - qi;
+    hi[i] = std::min(upper_[i] - options_.limit_margin, rest + options_.max_deviation) - qi;
     if (speed_[i] > 0) {
       const double cap = options_.speed_fraction * speed_[i] * dt;
       lo[i] = std::max(lo[i], -cap);

@@ -2,6 +2,7 @@
 // safe / success, 1 unsafe, 2 usage or input error, 3 unknown, 4 internal error.
 #include "feasibility_command.h"
 #include "model_command.h"
+#include "plan_command.h"
 #include "robot_options.h"
 #include "verify_command.h"
 
@@ -20,6 +21,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", CLEARSTEP_VERSION);
   int exit_code = kInternalError;
   addModelCommand(app, &exit_code);
+  addPlanCommand(app, &exit_code);
   addFeasibilityCommand(app, &exit_code);
   addVerifyCommand(app, &exit_code);
   try {

@@ -213,6 +213,12 @@ struct StepOverOptions {
    *  next one: approach from the initial CoM to the rear sole, Phase 2 from the rear sole to the
    *  front sole, settle from the front sole to the middle of both soles (**decision**). */
   UpperBodyBalanceOptions balance;
+  /** Step 15 **decision**: the upper-body joint trajectories from the resolved momentum control
+   *  are smoothed by a moving average of this width, s, applied twice (a triangular window twice
+   *  as wide; 0 switches it off). The controller's steps change speed abruptly when joints reach
+   *  their boxes, and the multibody ZMP follows the accelerations; the CoM check runs on the
+   *  smoothed motion. */
+  double upper_body_smoothing = 0.2;
   /** The CoM ground projection must stay this far inside the support polygon at every waypoint,
    *  m (**decision**: 5 mm, a buffer for the motion between waypoints). */
   double balance_margin = 0.005;

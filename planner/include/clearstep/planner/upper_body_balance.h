@@ -13,8 +13,9 @@
  * e = r_des - r_pred through the CoM Jacobian restricted to the upper-body joints, J_u (2 x n_u,
  * rows x and y), by damped least squares, Delta q_u = J_u^T (J_u J_u^T + lambda^2 I)^-1 e, plus
  * an optional pull towards a rest posture in J_u's null space. Joint position limits (shrunk by
- * a margin) and a share of the velocity limits are respected by an active set: a joint whose step
- * would leave its box is fixed at the box and the rest re-solved. The vertical CoM is not
+ * a margin), a bound on the deviation from the rest posture and a share of the velocity limits
+ * are respected by an active set: a joint whose step would leave its box is fixed at the box and
+ * the rest re-solved. The vertical CoM is not
  * controlled (the ground projection is what balance needs).
  *
  * Frames: world W (x forward, y left, z up); CoM positions in W, m; joint values rad.
@@ -39,8 +40,15 @@ struct UpperBodyBalanceOptions {
    *  (0 switches it off); it keeps the redundant arms from drifting and brings the upper body
    *  back to the standing posture when balance allows. */
   double posture_gain = 1.0;
-  /** **Decision:** the joints stay this far inside their position limits, rad. */
-  double limit_margin = 0.0175;
+  /** **Decision:** the joints stay within this of the rest posture, rad (30 deg): the CoM
+   *  reference is often out of the upper body's reach (the swing leg alone moves the CoM about
+   *  3 cm), and without a bound the controller drives arms and chest to their joint limits (an
+   *  arm raised overhead, the chest twisted 45 deg) for the last millimetres. The bounded
+   *  controller leaves the rest of the error to the lower body's plan, which the feasibility
+   *  analysis made balanced; the planner checks the CoM margin at every waypoint. */
+  double max_deviation = 30.0 * 3.14159265358979323846 / 180.0;
+  /** **Decision:** the joints stay this far inside their position limits, rad (1 deg). */
+  double limit_margin = 1.0 * 3.14159265358979323846 / 180.0;
   /** **Decision:** each joint's step is at most this share of its URDF velocity limit times dt
    *  (joints without a velocity limit are not speed-limited). In (0, 1]. */
   double speed_fraction = 0.5;
