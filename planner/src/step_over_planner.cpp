@@ -118,6 +118,8 @@ void validateStepOverOptions(const StepOverOptions& o) {
   nonNegative("balance_margin", o.balance_margin);
   nonNegative("upper_body_smoothing", o.upper_body_smoothing);
   if (o.max_attempts < 1) bad("max_attempts", o.max_attempts, "must be >= 1");
+  if (!std::isnan(o.initial_step_length)) positive("initial_step_length", o.initial_step_length);
+  if (!std::isnan(o.initial_waist_height)) positive("initial_waist_height", o.initial_waist_height);
   validateUpperBodyBalanceOptions(o.balance);
 }
 
@@ -222,7 +224,7 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
   }
 
   const Eigen::Vector3d p_stand = robot.X_WB_stand.translation();
-  double s_l = S.step_length_eq2;
+  double s_l = std::isnan(o.initial_step_length) ? S.step_length_eq2 : o.initial_step_length;
   std::string last_failure;
   for (;;) {
     if (static_cast<int>(log.size()) >= o.max_attempts)
@@ -237,7 +239,7 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
     const std::string step_text = "s_l = " + fmt(s_l) + " m, x_o = " + fmt(x_o) + " m";
 
     // Step 11: IK at the two Phase 2 end configurations; lower the waist on failure.
-    double z = S.waist_height_eq5;
+    double z = std::isnan(o.initial_waist_height) ? S.waist_height_eq5 : o.initial_waist_height;
     Eigen::Vector3d p1, p4, p1p, p4p;
     for (;;) {
       p1 = Eigen::Vector3d(0.0, motion.rear_y, z);

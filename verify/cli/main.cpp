@@ -3,6 +3,7 @@
 #include "feasibility_command.h"
 #include "model_command.h"
 #include "plan_command.h"
+#include "repair_command.h"
 #include "robot_options.h"
 #include "verify_command.h"
 
@@ -24,6 +25,7 @@ int main(int argc, char** argv) {
   addPlanCommand(app, &exit_code);
   addFeasibilityCommand(app, &exit_code);
   addVerifyCommand(app, &exit_code);
+  addRepairCommand(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

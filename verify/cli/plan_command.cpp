@@ -31,21 +31,8 @@ constexpr double kPaperWaistExp = 0.540;  // waist in Phases 1 and 3 in the expe
 
 struct PlanArgs {
   RobotOptions robot;
-  std::string obstacle_file;
-  double depth = kNaN, height = kNaN, width = 1.0;
   std::string out;
-  std::string feasibility;
-  double margin = kNaN;
-  std::string swing = "right";
-  std::string knots = "chord";
-  std::string p0 = toString(P0Policy::WhenWaistMovesLittle);
-  std::string phase3_start = "table";
-  bool no_foot_roll = false;
-  bool no_shank_gap = false;
-  // Angles on the command line in degrees.
-  double sole_tolerance_deg = 0, ankle_margin_deg = 0, max_sole_deg = 0, min_knee_deg = 0,
-         limit_margin_deg = 0, max_deviation_deg = 0;
-  StepOverOptions options;
+  PlannerArgs planner;
 };
 
 std::string mm(double metres, int precision = 1) {
@@ -60,15 +47,17 @@ std::string deg(double rad, int precision = 2) {
   return s.str();
 }
 
-StepOverOptions finalOptions(const PlanArgs& a) {
+}  // namespace
+
+StepOverOptions plannerOptions(const PlannerArgs& a) {
   StepOverOptions o = a.options;
   if (a.swing == "right") {
     o.swing_foot = SwingFoot::Right;
   } else if (a.swing == "left") {
     o.swing_foot = SwingFoot::Left;
   } else {
-    throw std::invalid_argument("plan: --swing-foot must be 'right' or 'left', not '" + a.swing +
-                                "'");
+    throw std::invalid_argument(a.command + ": --swing-foot must be 'right' or 'left', not '" +
+                                a.swing + "'");
   }
   if (a.knots == "chord") {
     o.foot.knot_spacing = KnotSpacing::ChordLength;
@@ -77,12 +66,12 @@ StepOverOptions finalOptions(const PlanArgs& a) {
   } else if (a.knots == "uniform") {
     o.foot.knot_spacing = KnotSpacing::Uniform;
   } else {
-    throw std::invalid_argument("plan: --knots must be chord, centripetal or uniform, not '" +
-                                a.knots + "'");
+    throw std::invalid_argument(
+        a.command + ": --knots must be chord, centripetal or uniform, not '" + a.knots + "'");
   }
   o.p0_policy = p0PolicyFromString(a.p0);
   if (a.phase3_start != "table" && a.phase3_start != "mirror")
-    throw std::invalid_argument("plan: --phase3-start must be 'table' or 'mirror', not '" +
+    throw std::invalid_argument(a.command + ": --phase3-start must be 'table' or 'mirror', not '" +
                                 a.phase3_start + "'");
   o.phase3_start_from_table = a.phase3_start == "table";
   o.swing_foot_roll = !a.no_foot_roll;
@@ -97,29 +86,29 @@ StepOverOptions finalOptions(const PlanArgs& a) {
     o.interior.delta_x = o.interior.delta_z = a.margin;
     o.interior.delta_x_far = o.interior.delta_z_far = a.margin;
   } else if (!std::isnan(a.margin)) {
-    throw std::invalid_argument("plan: --margin must be finite");
+    throw std::invalid_argument(a.command + ": --margin must be finite");
   }
   validateStepOverOptions(o);
   return o;
 }
 
-Obstacle selectedObstacle(const PlanArgs& a) {
+Obstacle selectedObstacle(const PlannerArgs& a) {
   const bool sizes = !std::isnan(a.depth) || !std::isnan(a.height);
   if (!a.obstacle_file.empty()) {
     if (sizes)
-      throw std::invalid_argument(
-          "plan: give either --obstacle FILE or --depth/--height, not both");
+      throw std::invalid_argument(a.command +
+                                  ": give either --obstacle FILE or --depth/--height, not both");
     return readObstacle(a.obstacle_file);
   }
   if (std::isnan(a.depth) || std::isnan(a.height))
-    throw std::invalid_argument("plan: give --depth and --height (m), or --obstacle FILE");
+    throw std::invalid_argument(a.command + ": give --depth and --height (m), or --obstacle FILE");
   Obstacle o{a.depth, a.height, a.width};
   validateObstacle(o);
   return o;
 }
 
-void printResult(std::ostream& out, const PlanResult& r, const Obstacle& obstacle,
-                 const StepOverOptions& o, const std::string& table) {
+void printPlanResult(std::ostream& out, const PlanResult& r, const Obstacle& obstacle,
+                     const StepOverOptions& o, const std::string& table) {
   const StepOverSummary& S = r.summary;
   out << "obstacle: depth " << mm(obstacle.depth) << ", height " << mm(obstacle.height)
       << ", width " << mm(obstacle.width) << "\n";
@@ -167,144 +156,150 @@ void printResult(std::ostream& out, const PlanResult& r, const Obstacle& obstacl
   if (!r.feasible) out << "infeasible: " << r.reason << "\n";
 }
 
-}  // namespace
+void addPlannerOptions(CLI::App& cmd, PlannerArgs& a) {
+  StepOverOptions& o = a.options;
+  a.sole_tolerance_deg = o.sole_angle_tolerance / kDeg;
+  a.ankle_margin_deg = o.ankle_limit_margin / kDeg;
+  a.max_sole_deg = o.max_sole_angle / kDeg;
+  a.min_knee_deg = o.min_knee_flexion / kDeg;
+  a.limit_margin_deg = o.balance.limit_margin / kDeg;
+  a.max_deviation_deg = o.balance.max_deviation / kDeg;
+  cmd.add_option("--obstacle", a.obstacle_file, "Obstacle JSON file (clearstep-obstacle/1)");
+  cmd.add_option("--depth", a.depth, "Obstacle depth w along x, m");
+  cmd.add_option("--height", a.height, "Obstacle height h, m");
+  cmd.add_option("--width", a.width, "Obstacle width b along y, m")->capture_default_str();
+  cmd.add_option("--feasibility", a.feasibility,
+                 "Feasibility table (default: feasibility.json beside the URDF)");
+  cmd.add_option("--margin", a.margin,
+                 "Set the four margins delta_x, delta_z, delta'_x, delta'_z at once, m");
+  cmd.add_option("--swing-foot", a.swing, "Foot that steps over first: right or left")
+      ->capture_default_str();
+  PhaseDurations& d = o.durations;
+  cmd.add_option("--approach", d.approach, "Initial double support, s")->capture_default_str();
+  cmd.add_option("--phase1", d.phase1, "Phase 1 (rear-foot support), s")->capture_default_str();
+  cmd.add_option("--phase2", d.phase2, "Phase 2 (double support), s")->capture_default_str();
+  cmd.add_option("--phase3", d.phase3, "Phase 3 (front-foot support), s")->capture_default_str();
+  cmd.add_option("--settle", d.settle, "Final double support, s")->capture_default_str();
+  cmd.add_option("--period", o.waypoint_period, "Waypoint (and check) period, s")
+      ->capture_default_str();
+  cmd.add_option("--lambda", o.lambda, "Eq. (2) lambda (0.5 is eq. (1))")->capture_default_str();
+  cmd.add_option("--sole-angle-tolerance", a.sole_tolerance_deg,
+                 "Step 7: iterate the sole angles until they change by less than this, deg")
+      ->capture_default_str();
+  cmd.add_option("--max-sole-iterations", o.max_sole_angle_iterations,
+                 "Step 7: give up after this many iterations")
+      ->capture_default_str();
+  cmd.add_option("--ankle-margin", a.ankle_margin_deg,
+                 "Step 7: alpha2_min / alpha3_max this far inside the ankle pitch limits, deg")
+      ->capture_default_str();
+  cmd.add_option("--max-sole-angle", a.max_sole_deg, "Step 7: cap of |alpha2|, |alpha3|, deg")
+      ->capture_default_str();
+  cmd.add_flag("--no-foot-roll", a.no_foot_roll,
+               "Keep the swing sole level instead of rolling it with the leg");
+  InteriorPointOptions& ip = o.interior;
+  cmd.add_option("--delta-x", ip.delta_x, "Step 8: toe margin before the near face, m")
+      ->capture_default_str();
+  cmd.add_option("--delta-z", ip.delta_z, "Step 8: toe margin above the top at f2, m")
+      ->capture_default_str();
+  cmd.add_option("--delta-x-far", ip.delta_x_far, "Step 8: heel margin beyond the far face, m")
+      ->capture_default_str();
+  cmd.add_option("--delta-z-far", ip.delta_z_far, "Step 8: heel margin above the top at f3, m")
+      ->capture_default_str();
+  cmd.add_option("--landing-clamp", ip.landing_clamp_margin, "Step 8: clamp x3 to x4 minus this, m")
+      ->capture_default_str();
+  cmd.add_option("--knots", a.knots, "Step 9: knot spacing: chord, centripetal or uniform")
+      ->capture_default_str();
+  cmd.add_option("--waist-travel", o.waist_travel_scale,
+                 "Step 10: share of eq. (5)'s waist travel in Phases 1 and 3 (0..1)")
+      ->capture_default_str();
+  cmd.add_option("--phase3-start", a.phase3_start,
+                 "Step 10: waist at the start of Phase 3 from the table or the mirror of Phase 1")
+      ->capture_default_str();
+  cmd.add_option("--min-knee", a.min_knee_deg, "Step 11: minimum knee flexion, deg")
+      ->capture_default_str();
+  cmd.add_option("--waist-step", o.waist_lowering_step, "Step 11: waist lowering per try, m")
+      ->capture_default_str();
+  cmd.add_option("--min-waist", o.min_waist_height, "Step 11: lowest waist height, m")
+      ->capture_default_str();
+  cmd.add_option("--step-reduction", o.step_reduction, "Step 12: step shrinking per try, m")
+      ->capture_default_str();
+  cmd.add_option("--clearance", o.sagittal_clearance,
+                 "Step 12: sagittal leg-obstacle clearance, m (0: touching test)")
+      ->capture_default_str();
+  cmd.add_flag("--no-shank-gap", a.no_shank_gap,
+               "Step 12: do not close the shank outline with the knee-ankle segment");
+  cmd.add_option("--floor-tolerance", o.floor_tolerance,
+                 "Step 12: how far a swing foot may dip below the floor, m")
+      ->capture_default_str();
+  cmd.add_option("--p0", a.p0, "Step 13: when-waist-moves-little, always or never")
+      ->capture_default_str();
+  cmd.add_option("--p0-threshold", o.p0_travel_threshold,
+                 "Step 13: 'the waist moves little' below this travel, m")
+      ->capture_default_str();
+  cmd.add_option("--p0-step", o.p0_raise_step, "Step 13: p0 raise per try, m")
+      ->capture_default_str();
+  cmd.add_option("--p0-max", o.p0_max_raise, "Step 13: largest p0 raise, m")->capture_default_str();
+  cmd.add_option("--p0-time", o.p0.p0_time_fraction, "Step 13: when p0 is passed, share of Phase 2")
+      ->capture_default_str();
+  cmd.add_option("--gain", o.balance.gain, "Step 15: resolved momentum gain k, 1/s")
+      ->capture_default_str();
+  cmd.add_option("--damping", o.balance.damping, "Step 15: damped least squares lambda, m")
+      ->capture_default_str();
+  cmd.add_option("--posture-gain", o.balance.posture_gain,
+                 "Step 15: null-space pull to the standing posture, 1/s")
+      ->capture_default_str();
+  cmd.add_option("--limit-margin", a.limit_margin_deg,
+                 "Step 15: upper-body joints stay this far inside their limits, deg")
+      ->capture_default_str();
+  cmd.add_option("--speed-fraction", o.balance.speed_fraction,
+                 "Step 15: share of the velocity limits the upper body may use")
+      ->capture_default_str();
+  cmd.add_option("--smoothing", o.upper_body_smoothing,
+                 "Step 15: moving-average width for the upper-body motion, s (applied twice)")
+      ->capture_default_str();
+  cmd.add_option("--max-deviation", a.max_deviation_deg,
+                 "Step 15: upper-body joints stay within this of the standing posture, deg")
+      ->capture_default_str();
+  cmd.add_option("--balance-margin", o.balance_margin,
+                 "Step 15: CoM margin inside the support polygon at every waypoint, m")
+      ->capture_default_str();
+  cmd.add_option("--max-attempts", o.max_attempts, "Safety bound on the planner's attempts")
+      ->capture_default_str();
+}
+
+FeasibilityLookup loadFeasibilityLookup(const PlannerArgs& a, const LoadedRobot& robot,
+                                        std::string* table_path) {
+  const std::string path =
+      a.feasibility.empty()
+          ? (fs::path(robot.urdf_path).parent_path() / "feasibility.json").string()
+          : a.feasibility;
+  if (!fs::is_regular_file(path))
+    throw std::runtime_error(a.command + ": no feasibility table at " + path +
+                             " (compute one with `clearstep feasibility`, or give "
+                             "--feasibility FILE)");
+  if (table_path) *table_path = path;
+  return feasibilityLookup(readFeasibilityTable(path));
+}
 
 void addPlanCommand(CLI::App& app, int* exit_code) {
   auto a = std::make_shared<PlanArgs>();
-  StepOverOptions& o = a->options;
-  a->sole_tolerance_deg = o.sole_angle_tolerance / kDeg;
-  a->ankle_margin_deg = o.ankle_limit_margin / kDeg;
-  a->max_sole_deg = o.max_sole_angle / kDeg;
-  a->min_knee_deg = o.min_knee_flexion / kDeg;
-  a->limit_margin_deg = o.balance.limit_margin / kDeg;
-  a->max_deviation_deg = o.balance.max_deviation / kDeg;
   CLI::App* cmd = app.add_subcommand(
       "plan",
       "Plan how the robot steps over a box (Guan, Neo, Yokoi, IROS 2005; method.md steps 1-15) "
       "and write the plan. Exit code 0 planned, 1 infeasible, 2 bad input.");
   addRobotOptions(*cmd, a->robot);
-  cmd->add_option("--obstacle", a->obstacle_file, "Obstacle JSON file (clearstep-obstacle/1)");
-  cmd->add_option("--depth", a->depth, "Obstacle depth w along x, m");
-  cmd->add_option("--height", a->height, "Obstacle height h, m");
-  cmd->add_option("--width", a->width, "Obstacle width b along y, m")->capture_default_str();
   cmd->add_option("-o,--out", a->out, "Plan file to write (clearstep-plan/1 JSON)");
-  cmd->add_option("--feasibility", a->feasibility,
-                  "Feasibility table (default: feasibility.json beside the URDF)");
-  cmd->add_option("--margin", a->margin,
-                  "Set the four margins delta_x, delta_z, delta'_x, delta'_z at once, m");
-  cmd->add_option("--swing-foot", a->swing, "Foot that steps over first: right or left")
-      ->capture_default_str();
-  PhaseDurations& d = o.durations;
-  cmd->add_option("--approach", d.approach, "Initial double support, s")->capture_default_str();
-  cmd->add_option("--phase1", d.phase1, "Phase 1 (rear-foot support), s")->capture_default_str();
-  cmd->add_option("--phase2", d.phase2, "Phase 2 (double support), s")->capture_default_str();
-  cmd->add_option("--phase3", d.phase3, "Phase 3 (front-foot support), s")->capture_default_str();
-  cmd->add_option("--settle", d.settle, "Final double support, s")->capture_default_str();
-  cmd->add_option("--period", o.waypoint_period, "Waypoint (and check) period, s")
-      ->capture_default_str();
-  cmd->add_option("--lambda", o.lambda, "Eq. (2) lambda (0.5 is eq. (1))")->capture_default_str();
-  cmd->add_option("--sole-angle-tolerance", a->sole_tolerance_deg,
-                  "Step 7: iterate the sole angles until they change by less than this, deg")
-      ->capture_default_str();
-  cmd->add_option("--max-sole-iterations", o.max_sole_angle_iterations,
-                  "Step 7: give up after this many iterations")
-      ->capture_default_str();
-  cmd->add_option("--ankle-margin", a->ankle_margin_deg,
-                  "Step 7: alpha2_min / alpha3_max this far inside the ankle pitch limits, deg")
-      ->capture_default_str();
-  cmd->add_option("--max-sole-angle", a->max_sole_deg, "Step 7: cap of |alpha2|, |alpha3|, deg")
-      ->capture_default_str();
-  cmd->add_flag("--no-foot-roll", a->no_foot_roll,
-                "Keep the swing sole level instead of rolling it with the leg");
-  InteriorPointOptions& ip = o.interior;
-  cmd->add_option("--delta-x", ip.delta_x, "Step 8: toe margin before the near face, m")
-      ->capture_default_str();
-  cmd->add_option("--delta-z", ip.delta_z, "Step 8: toe margin above the top at f2, m")
-      ->capture_default_str();
-  cmd->add_option("--delta-x-far", ip.delta_x_far, "Step 8: heel margin beyond the far face, m")
-      ->capture_default_str();
-  cmd->add_option("--delta-z-far", ip.delta_z_far, "Step 8: heel margin above the top at f3, m")
-      ->capture_default_str();
-  cmd->add_option("--landing-clamp", ip.landing_clamp_margin,
-                  "Step 8: clamp x3 to x4 minus this, m")
-      ->capture_default_str();
-  cmd->add_option("--knots", a->knots, "Step 9: knot spacing: chord, centripetal or uniform")
-      ->capture_default_str();
-  cmd->add_option("--waist-travel", o.waist_travel_scale,
-                  "Step 10: share of eq. (5)'s waist travel in Phases 1 and 3 (0..1)")
-      ->capture_default_str();
-  cmd->add_option("--phase3-start", a->phase3_start,
-                  "Step 10: waist at the start of Phase 3 from the table or the mirror of Phase 1")
-      ->capture_default_str();
-  cmd->add_option("--min-knee", a->min_knee_deg, "Step 11: minimum knee flexion, deg")
-      ->capture_default_str();
-  cmd->add_option("--waist-step", o.waist_lowering_step, "Step 11: waist lowering per try, m")
-      ->capture_default_str();
-  cmd->add_option("--min-waist", o.min_waist_height, "Step 11: lowest waist height, m")
-      ->capture_default_str();
-  cmd->add_option("--step-reduction", o.step_reduction, "Step 12: step shrinking per try, m")
-      ->capture_default_str();
-  cmd->add_option("--clearance", o.sagittal_clearance,
-                  "Step 12: sagittal leg-obstacle clearance, m (0: touching test)")
-      ->capture_default_str();
-  cmd->add_flag("--no-shank-gap", a->no_shank_gap,
-                "Step 12: do not close the shank outline with the knee-ankle segment");
-  cmd->add_option("--floor-tolerance", o.floor_tolerance,
-                  "Step 12: how far a swing foot may dip below the floor, m")
-      ->capture_default_str();
-  cmd->add_option("--p0", a->p0, "Step 13: when-waist-moves-little, always or never")
-      ->capture_default_str();
-  cmd->add_option("--p0-threshold", o.p0_travel_threshold,
-                  "Step 13: 'the waist moves little' below this travel, m")
-      ->capture_default_str();
-  cmd->add_option("--p0-step", o.p0_raise_step, "Step 13: p0 raise per try, m")
-      ->capture_default_str();
-  cmd->add_option("--p0-max", o.p0_max_raise, "Step 13: largest p0 raise, m")
-      ->capture_default_str();
-  cmd->add_option("--p0-time", o.p0.p0_time_fraction,
-                  "Step 13: when p0 is passed, share of Phase 2")
-      ->capture_default_str();
-  cmd->add_option("--gain", o.balance.gain, "Step 15: resolved momentum gain k, 1/s")
-      ->capture_default_str();
-  cmd->add_option("--damping", o.balance.damping, "Step 15: damped least squares lambda, m")
-      ->capture_default_str();
-  cmd->add_option("--posture-gain", o.balance.posture_gain,
-                  "Step 15: null-space pull to the standing posture, 1/s")
-      ->capture_default_str();
-  cmd->add_option("--limit-margin", a->limit_margin_deg,
-                  "Step 15: upper-body joints stay this far inside their limits, deg")
-      ->capture_default_str();
-  cmd->add_option("--speed-fraction", o.balance.speed_fraction,
-                  "Step 15: share of the velocity limits the upper body may use")
-      ->capture_default_str();
-  cmd->add_option("--smoothing", o.upper_body_smoothing,
-                  "Step 15: moving-average width for the upper-body motion, s (applied twice)")
-      ->capture_default_str();
-  cmd->add_option("--max-deviation", a->max_deviation_deg,
-                  "Step 15: upper-body joints stay within this of the standing posture, deg")
-      ->capture_default_str();
-  cmd->add_option("--balance-margin", o.balance_margin,
-                  "Step 15: CoM margin inside the support polygon at every waypoint, m")
-      ->capture_default_str();
-  cmd->add_option("--max-attempts", o.max_attempts, "Safety bound on the planner's attempts")
-      ->capture_default_str();
+  addPlannerOptions(*cmd, a->planner);
   cmd->callback([a, exit_code] {
-    const StepOverOptions options = finalOptions(*a);
-    const Obstacle obstacle = selectedObstacle(*a);
+    const StepOverOptions options = plannerOptions(a->planner);
+    const Obstacle obstacle = selectedObstacle(a->planner);
     const LoadedRobot robot = loadSelectedRobot(a->robot);
     if (!robot.profile)
       throw std::runtime_error("plan: the robot has no profile; give --profile FILE.json");
-    const std::string table_path =
-        a->feasibility.empty()
-            ? (fs::path(robot.urdf_path).parent_path() / "feasibility.json").string()
-            : a->feasibility;
-    if (!fs::is_regular_file(table_path))
-      throw std::runtime_error("plan: no feasibility table at " + table_path +
-                               " (compute one with `clearstep feasibility`, or give "
-                               "--feasibility FILE)");
-    const FeasibilityLookup lookup = feasibilityLookup(readFeasibilityTable(table_path));
+    std::string table_path;
+    const FeasibilityLookup lookup = loadFeasibilityLookup(a->planner, robot, &table_path);
     const PlanResult r = planStepOver(obstacle, robot.model, *robot.profile, lookup, options);
-    printResult(std::cout, r, obstacle, options, table_path);
+    printPlanResult(std::cout, r, obstacle, options, table_path);
     if (!r.feasible) {
       *exit_code = kUnsafe;  // 1: infeasible
       return;

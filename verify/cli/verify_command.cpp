@@ -29,6 +29,8 @@ struct VerifyArgs {
   VerifyOptions options;
 };
 
+}  // namespace
+
 int exitCodeOf(Verdict v) {
   switch (v) {
     case Verdict::CertifiedSafe:
@@ -40,6 +42,8 @@ int exitCodeOf(Verdict v) {
   }
   return kInternalError;
 }
+
+namespace {
 
 void printViolation(std::ostream& out, const char* label, const Violation& v) {
   out << "  " << label << ": " << toString(v.kind) << "  " << v.a
@@ -54,7 +58,9 @@ void printViolation(std::ostream& out, const char* label, const Violation& v) {
   out << "\n";
 }
 
-void printSummary(const VerificationReport& r, const Plan& plan, double seconds) {
+}  // namespace
+
+void printVerifySummary(const VerificationReport& r, const Plan& plan, double seconds) {
   std::ostream& out = std::cout;
   out << std::fixed;
   out << "verdict: " << toString(r.verdict) << "\n  " << r.summary << "\n";
@@ -93,7 +99,40 @@ void printSummary(const VerificationReport& r, const Plan& plan, double seconds)
   out << std::setprecision(3) << "verified in " << seconds << " s\n";
 }
 
-}  // namespace
+void addVerifyOptions(CLI::App& cmd, VerifyOptions& o, const std::string& prefix) {
+  cmd.add_option("--" + prefix + "margin", o.obstacle_margin_m,
+                 "Required link-obstacle clearance, m")
+      ->capture_default_str();
+  cmd.add_option("--self-margin", o.self_margin_m, "Required link-link clearance, m")
+      ->capture_default_str();
+  cmd.add_option("--" + prefix + "floor-tolerance", o.floor_tolerance_m,
+                 "Allowed contact depth of a non-stance link with the floor, m")
+      ->capture_default_str();
+  cmd.add_option("--sample-period", o.sample_period_s, "Period of the sampled checks, s")
+      ->capture_default_str();
+  cmd.add_option("--ambiguity-band", o.ambiguity_band_m,
+                 "Distances this close to a margin are re-decided exactly (CGAL), m")
+      ->capture_default_str();
+  cmd.add_option("--max-depth", o.max_bisection_depth,
+                 "Bisection depth limit; deeper intervals are reported unknown")
+      ->capture_default_str();
+  cmd.add_option("--" + prefix + "balance-margin", o.balance_margin_m,
+                 "Required CoM/ZMP margin inside the support polygon, m")
+      ->capture_default_str();
+  cmd.add_option("--threads", o.threads, "Worker threads")->capture_default_str();
+}
+
+void writeVerifyOutputs(const VerificationReport& report, const ReportInput& input,
+                        const std::string& json, const std::string& report_dir) {
+  if (!json.empty()) {
+    writeFileAtomically(json, reportToJson(report));
+    std::cout << "report: " << json << "\n";
+  }
+  if (!report_dir.empty()) {
+    writeReportDirectory(report_dir, input);
+    std::cout << "report: " << report_dir << "/index.html\n";
+  }
+}
 
 void addVerifyCommand(CLI::App& app, int* exit_code) {
   auto a = std::make_shared<VerifyArgs>();
@@ -112,26 +151,7 @@ void addVerifyCommand(CLI::App& app, int* exit_code) {
                   "Obstacle JSON file; overrides the one the plan records (required with --csv)");
   cmd->add_option("--obstacle-x", a->obstacle_x,
                   "x of the obstacle's near face, m (overrides the plan's; required with --csv)");
-  VerifyOptions& o = a->options;
-  cmd->add_option("--margin", o.obstacle_margin_m, "Required link-obstacle clearance, m")
-      ->capture_default_str();
-  cmd->add_option("--self-margin", o.self_margin_m, "Required link-link clearance, m")
-      ->capture_default_str();
-  cmd->add_option("--floor-tolerance", o.floor_tolerance_m,
-                  "Allowed contact depth of a non-stance link with the floor, m")
-      ->capture_default_str();
-  cmd->add_option("--sample-period", o.sample_period_s, "Period of the sampled checks, s")
-      ->capture_default_str();
-  cmd->add_option("--ambiguity-band", o.ambiguity_band_m,
-                  "Distances this close to a margin are re-decided exactly (CGAL), m")
-      ->capture_default_str();
-  cmd->add_option("--max-depth", o.max_bisection_depth,
-                  "Bisection depth limit; deeper intervals are reported unknown")
-      ->capture_default_str();
-  cmd->add_option("--balance-margin", o.balance_margin_m,
-                  "Required CoM/ZMP margin inside the support polygon, m")
-      ->capture_default_str();
-  cmd->add_option("--threads", o.threads, "Worker threads")->capture_default_str();
+  addVerifyOptions(*cmd, a->options, "");
   cmd->add_option("--json", a->json, "Write the full report as JSON to this file");
   cmd->add_option("--report", a->report_dir,
                   "Write the safety report into this directory: index.html (self-contained), "
@@ -149,16 +169,11 @@ void addVerifyCommand(CLI::App& app, int* exit_code) {
     const VerificationReport report = verify(plan, robot.model, *robot.profile, scene, a->options);
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    printSummary(report, plan, seconds);
-    if (!a->json.empty()) {
-      writeFileAtomically(a->json, reportToJson(report));
-      std::cout << "report: " << a->json << "\n";
-    }
-    if (!a->report_dir.empty()) {
-      writeReportDirectory(a->report_dir, ReportInput{report, plan, robot.model, *robot.profile,
-                                                      scene, "clearstep verify " + a->plan});
-      std::cout << "report: " << a->report_dir << "/index.html\n";
-    }
+    printVerifySummary(report, plan, seconds);
+    writeVerifyOutputs(report,
+                       ReportInput{report, plan, robot.model, *robot.profile, scene,
+                                   "clearstep verify " + a->plan},
+                       a->json, a->report_dir);
     *exit_code = exitCodeOf(report.verdict);
   });
 }

@@ -74,6 +74,7 @@
 
 #include <Eigen/Core>
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -224,6 +225,13 @@ struct StepOverOptions {
   double balance_margin = 0.005;
 
   int max_attempts = 500;  ///< safety bound on step-length / waist / p0 iterations
+
+  /** Start from this step length instead of eq. (2)'s, m (NaN: eq. (2)); the planner still
+   *  shrinks it when its own checks fail. Used by repair() (verify/repair.h) and for studies. */
+  double initial_step_length = std::numeric_limits<double>::quiet_NaN();
+  /** Start from this waist height instead of eq. (5)'s, m (NaN: eq. (5)); step 11 still lowers
+   *  it when a leg cannot reach. */
+  double initial_waist_height = std::numeric_limits<double>::quiet_NaN();
 };
 
 /** @throws std::invalid_argument ("validateStepOverOptions(): ...", naming the field and the

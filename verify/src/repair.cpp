@@ -1,0 +1,148 @@
+// repair(): plan, verify, shrink the step or lower the waist, plan again (repair.h).
+#include <clearstep/verify/repair.h>
+#include <clearstep/verify/scene.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace clearstep {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::string mm(double metres) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(1) << metres * 1000 << " mm";
+  return s.str();
+}
+
+std::string seconds(double t) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(3) << t << " s";
+  return s.str();
+}
+
+std::string describe(const Violation& v) {
+  std::string text = std::string(toString(v.kind)) + " " + v.a;
+  if (!v.b.empty()) text += " / " + v.b;
+  return text + " at t = " + seconds(v.t);
+}
+
+/** The problem that decides the verdict: the worst violation, else the first undecided. */
+const Violation* decidingProblem(const VerificationReport& report) {
+  if (report.worst_violation) return &*report.worst_violation;
+  if (report.first_violation) return &*report.first_violation;
+  if (!report.violations.empty()) return &report.violations.front();
+  if (!report.undecided.empty()) return &report.undecided.front();
+  return nullptr;
+}
+
+/** Smallest distance - margin over the checked pairs, m. */
+double minClearance(const VerificationReport& report) {
+  double c = std::numeric_limits<double>::infinity();
+  for (const PairResult& p : report.pairs) c = std::min(c, p.min_distance - p.margin);
+  return c;
+}
+
+}  // namespace
+
+void RepairOptions::validate() const {
+  auto bad = [](const std::string& field, double value, const char* rule) {
+    std::ostringstream s;
+    s << "RepairOptions::validate(): " << field << " = " << value << " " << rule;
+    throw std::invalid_argument(s.str());
+  };
+  if (!std::isfinite(step_reduction_m) || !(step_reduction_m > 0))
+    bad("step_reduction_m", step_reduction_m, "must be finite and > 0");
+  if (!std::isfinite(waist_lowering_m) || !(waist_lowering_m > 0))
+    bad("waist_lowering_m", waist_lowering_m, "must be finite and > 0");
+  if (max_attempts < 1) bad("max_attempts", max_attempts, "must be >= 1");
+  validateStepOverOptions(planner);
+  verify.validate();
+}
+
+RepairResult repair(const Obstacle& obstacle, const RobotModel& model, const RobotProfile& profile,
+                    const FeasibilityLookup& lookup, const RepairOptions& options) {
+  options.validate();
+  RepairResult result;
+  StepOverOptions planner = options.planner;
+  for (int index = 1;; ++index) {
+    if (index > options.max_attempts) {
+      result.reason = "gave up after " + std::to_string(options.max_attempts) +
+                      " attempts (max_attempts) without a certified plan";
+      return result;
+    }
+    RepairAttempt a;
+    a.index = index;
+    a.start_step_length = planner.initial_step_length;
+    a.start_waist_height = planner.initial_waist_height;
+    PlanResult planned = planStepOver(obstacle, model, profile, lookup, planner);
+    a.planned = planned.feasible;
+    auto finish = [&](std::string change, std::string reason) {
+      a.change = std::move(change);
+      if (options.on_attempt) options.on_attempt(a);
+      result.attempts.push_back(a);
+      if (!reason.empty()) result.reason = std::move(reason);
+    };
+    if (!planned.feasible) {
+      a.planner_reason = planned.reason;
+      a.step_length = a.waist_height = kNaN;
+      finish("none: the planner found no plan",
+             "no change left: the planner found no plan (" + planned.reason + ")");
+      return result;
+    }
+    const Plan& plan = *planned.plan;
+    a.step_length = plan.parameters ? plan.parameters->step_length : kNaN;
+    a.waist_height = plan.parameters ? plan.parameters->waist_height : kNaN;
+    VerificationReport report = verify(plan, model, profile, sceneFromPlan(plan), options.verify);
+    a.verdict = report.verdict;
+    a.verify_summary = report.summary;
+    a.min_clearance = minClearance(report);
+    const Violation* problem = decidingProblem(report);
+    if (problem) a.deciding_problem = describe(*problem);
+    result.plan = plan;
+    result.report = std::move(report);
+    result.planner_result = std::move(planned);
+
+    if (a.verdict == Verdict::CertifiedSafe) {
+      result.certified = true;
+      finish("none: certified safe", "certified safe after " + std::to_string(index) +
+                                         (index == 1 ? " attempt" : " attempts"));
+      return result;
+    }
+    if (!std::isfinite(a.step_length) || !std::isfinite(a.waist_height)) {
+      finish("none: the plan records no step length or waist height",
+             "no change left: the plan records no step length or waist height");
+      return result;
+    }
+    const bool shrink_step = !problem || problem->kind == CheckKind::Obstacle ||
+                             problem->kind == CheckKind::Sagittal ||
+                             (a.verdict == Verdict::Unknown && result.report->violations.empty());
+    if (shrink_step) {
+      planner.initial_step_length = a.step_length - options.step_reduction_m;
+      planner.initial_waist_height = a.waist_height;
+      finish("step length -= " + mm(options.step_reduction_m) + " (to " +
+                 mm(planner.initial_step_length) + ")",
+             "");
+    } else {
+      const double z = a.waist_height - options.waist_lowering_m;
+      if (z < planner.min_waist_height) {
+        finish(
+            "none: the waist would drop below min_waist_height = " + mm(planner.min_waist_height),
+            "no change left: the waist would drop below min_waist_height (" + a.deciding_problem +
+                ")");
+        return result;
+      }
+      planner.initial_step_length = a.step_length;
+      planner.initial_waist_height = z;
+      finish("waist height -= " + mm(options.waist_lowering_m) + " (to " + mm(z) + ")", "");
+    }
+  }
+}
+
+}  // namespace clearstep
