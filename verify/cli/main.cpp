@@ -5,6 +5,7 @@
 #include "plan_command.h"
 #include "repair_command.h"
 #include "robot_options.h"
+#include "sweep_command.h"
 #include "verify_command.h"
 
 #include <CLI/CLI.hpp>
@@ -26,6 +27,7 @@ int main(int argc, char** argv) {
   addFeasibilityCommand(app, &exit_code);
   addVerifyCommand(app, &exit_code);
   addRepairCommand(app, &exit_code);
+  addSweepCommands(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -156,7 +156,7 @@ void printPlanResult(std::ostream& out, const PlanResult& r, const Obstacle& obs
   if (!r.feasible) out << "infeasible: " << r.reason << "\n";
 }
 
-void addPlannerOptions(CLI::App& cmd, PlannerArgs& a) {
+void addPlannerOptions(CLI::App& cmd, PlannerArgs& a, bool with_obstacle) {
   StepOverOptions& o = a.options;
   a.sole_tolerance_deg = o.sole_angle_tolerance / kDeg;
   a.ankle_margin_deg = o.ankle_limit_margin / kDeg;
@@ -164,10 +164,12 @@ void addPlannerOptions(CLI::App& cmd, PlannerArgs& a) {
   a.min_knee_deg = o.min_knee_flexion / kDeg;
   a.limit_margin_deg = o.balance.limit_margin / kDeg;
   a.max_deviation_deg = o.balance.max_deviation / kDeg;
-  cmd.add_option("--obstacle", a.obstacle_file, "Obstacle JSON file (clearstep-obstacle/1)");
-  cmd.add_option("--depth", a.depth, "Obstacle depth w along x, m");
-  cmd.add_option("--height", a.height, "Obstacle height h, m");
-  cmd.add_option("--width", a.width, "Obstacle width b along y, m")->capture_default_str();
+  if (with_obstacle) {
+    cmd.add_option("--obstacle", a.obstacle_file, "Obstacle JSON file (clearstep-obstacle/1)");
+    cmd.add_option("--depth", a.depth, "Obstacle depth w along x, m");
+    cmd.add_option("--height", a.height, "Obstacle height h, m");
+    cmd.add_option("--width", a.width, "Obstacle width b along y, m")->capture_default_str();
+  }
   cmd.add_option("--feasibility", a.feasibility,
                  "Feasibility table (default: feasibility.json beside the URDF)");
   cmd.add_option("--margin", a.margin,
@@ -289,7 +291,7 @@ void addPlanCommand(CLI::App& app, int* exit_code) {
       "and write the plan. Exit code 0 planned, 1 infeasible, 2 bad input.");
   addRobotOptions(*cmd, a->robot);
   cmd->add_option("-o,--out", a->out, "Plan file to write (clearstep-plan/1 JSON)");
-  addPlannerOptions(*cmd, a->planner);
+  addPlannerOptions(*cmd, a->planner, true);
   cmd->callback([a, exit_code] {
     const StepOverOptions options = plannerOptions(a->planner);
     const Obstacle obstacle = selectedObstacle(a->planner);

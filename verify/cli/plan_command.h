@@ -34,9 +34,9 @@ struct PlannerArgs {
   StepOverOptions options;
 };
 
-/** Registers the obstacle options (--obstacle, --depth, --height, --width), --feasibility and
- *  every StepOverOptions field, each with its default in --help. */
-void addPlannerOptions(CLI::App& cmd, PlannerArgs& args);
+/** Registers --feasibility and every StepOverOptions field, each with its default in --help,
+ *  and, when `with_obstacle`, the obstacle options (--obstacle, --depth, --height, --width). */
+void addPlannerOptions(CLI::App& cmd, PlannerArgs& args, bool with_obstacle);
 /** The planner options the command line gave. @throws std::invalid_argument on bad values. */
 StepOverOptions plannerOptions(const PlannerArgs& args);
 /** The obstacle the command line gave (a file or --depth/--height). @throws on bad input. */

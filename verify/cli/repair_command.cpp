@@ -63,7 +63,7 @@ void addRepairCommand(CLI::App& app, int* exit_code) {
       "3 unknown, 2 bad input.");
   addRobotOptions(*cmd, a->robot);
   cmd->add_option("-o,--out", a->out, "Plan file to write (the last plan, clearstep-plan/1 JSON)");
-  addPlannerOptions(*cmd, a->planner);
+  addPlannerOptions(*cmd, a->planner, true);
   addVerifyOptions(*cmd, a->options.verify, "verify-");
   cmd->add_option("--repair-step", a->options.step_reduction_m,
                   "Step length shrink per repair attempt, m")
