@@ -225,6 +225,15 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
 
   const Eigen::Vector3d p_stand = robot.X_WB_stand.translation();
   double s_l = std::isnan(o.initial_step_length) ? S.step_length_eq2 : o.initial_step_length;
+  // Decision: the table's step lengths are for feet that may touch the obstacle (no delta
+  // margins), so eq. (2) can give less than the shortest step with the margins; start there.
+  if (std::isnan(o.initial_step_length) && s_l < s_min) {
+    log.push_back({"s_l = " + fmt(s_l) + " m (eq. (2))",
+                   "below the shortest step with the margins, w + d1 + d2 + delta_x + delta'_x = " +
+                       fmt(s_min) + " m",
+                   "s_l = " + fmt(s_min) + " m"});
+    s_l = s_min;
+  }
   std::string last_failure;
   for (;;) {
     if (static_cast<int>(log.size()) >= o.max_attempts)
