@@ -11,3 +11,15 @@ target_link_libraries(clearstep_bench PRIVATE clearstep::planner clearstep_warni
 target_include_directories(clearstep_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../planner)
 target_compile_definitions(clearstep_bench PRIVATE
   CLEARSTEP_MESHES_DIR="${CLEARSTEP_SOURCE_MESHES_DIR}")
+
+# verify() against a discrete boolean check and a naive dense distance check (bench_verify.cpp).
+if(TARGET clearstep_verify)
+  find_package(fcl REQUIRED)
+  add_executable(clearstep_bench_verify bench_verify.cpp)
+  target_link_libraries(clearstep_bench_verify PRIVATE clearstep::verify clearstep::planner fcl
+                        clearstep_warnings benchmark::benchmark)
+  target_include_directories(clearstep_bench_verify PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../planner
+                             ${CMAKE_SOURCE_DIR}/verify/src)
+  target_compile_definitions(clearstep_bench_verify PRIVATE
+    CLEARSTEP_MESHES_DIR="${CLEARSTEP_SOURCE_MESHES_DIR}")
+endif()

@@ -9,8 +9,10 @@
 #include <fcl/narrowphase/distance.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <sstream>
 
 namespace clearstep::detail {
@@ -57,6 +59,24 @@ std::vector<std::pair<double, double>> complementOf(
   return out;
 }
 
+/** Adds the wall time of its scope to a counter (profiling only). */
+class ScopedTimer {
+ public:
+  ScopedTimer(double& sink, bool on)
+      : sink_(on ? &sink : nullptr),
+        start_(on ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{}) {}
+  ~ScopedTimer() {
+    if (sink_)
+      *sink_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+  ScopedTimer(const ScopedTimer&) = delete;
+  ScopedTimer& operator=(const ScopedTimer&) = delete;
+
+ private:
+  double* sink_;
+  std::chrono::steady_clock::time_point start_;
+};
+
 std::string fmt(double v, int prec = 6) {
   std::ostringstream s;
   s.precision(prec);
@@ -68,10 +88,11 @@ std::string fmt(double v, int prec = 6) {
 
 BodyDistance meshDistanceFcl(const BodyGeometry& a, const Eigen::Isometry3d& X_WA,
                              const BodyGeometry& b, const Eigen::Isometry3d& X_WB) {
-  fcl::CollisionObjectd oa(a.bvh, toFcl(X_WA)), ob(b.bvh, toFcl(X_WB));
-  fcl::DistanceRequestd req(true);
+  // The geometry overload: a CollisionObject would recompute the shared model's local AABB
+  // over all its vertices (and write to it) on every query; the result is the same.
+  const fcl::DistanceRequestd req(true);
   fcl::DistanceResultd res;
-  fcl::distance(&oa, &ob, req, res);
+  fcl::distance(a.bvh.get(), toFcl(X_WA), b.bvh.get(), toFcl(X_WB), req, res);
   BodyDistance out;
   out.distance = std::max(0.0, res.min_distance);
   out.triangle_a = static_cast<int>(res.b1);
@@ -95,12 +116,11 @@ BodyDistance meshDistanceFcl(const BodyGeometry& a, const Eigen::Isometry3d& X_W
 double hullDistanceLowerBound(const BodyGeometry& a, const Eigen::Isometry3d& X_WA,
                               const BodyGeometry& b, const Eigen::Isometry3d& X_WB) {
   if (!a.hull || !b.hull) return -1;
-  fcl::CollisionObjectd oa(a.hull, toFcl(X_WA)), ob(b.hull, toFcl(X_WB));
   fcl::DistanceRequestd req;
   req.gjk_solver_type = fcl::GST_INDEP;
   req.distance_tolerance = kGjkTolerance;
   fcl::DistanceResultd res;
-  fcl::distance(&oa, &ob, req, res);
+  fcl::distance(a.hull.get(), toFcl(X_WA), b.hull.get(), toFcl(X_WB), req, res);
   if (!std::isfinite(res.min_distance)) return 0;  // fail closed: no bound
   return std::max(0.0, res.min_distance - kGjkGuard);
 }
@@ -117,6 +137,38 @@ double floorDistance(const BodyGeometry& a, const Eigen::Isometry3d& X_WA, int* 
     }
   }
   return z;
+}
+
+ObstacleProximity obstacleProximity(const Plan& plan, const RobotModel& model,
+                                    const CollisionModel& cm, const PlanModelMap& map,
+                                    const VerifyOptions& options) {
+  struct Cache {
+    double t = std::numeric_limits<double>::quiet_NaN();
+    std::vector<Eigen::Isometry3d> X_WL;
+  };
+  auto cache = std::make_shared<Cache>();
+  return [&plan, &model, &cm, &map, cache, margin = options.obstacle_margin_m](double t, int link) {
+    const int body = cm.body_of_link.at(static_cast<std::size_t>(link));
+    if (body < 0) return false;
+    if (!(t == cache->t)) {  // FK once per time, shared by the parts asked about at t
+      const PlanState s = plan.state(t);
+      forwardKinematics(model, s.X_WB, modelConfiguration(map, s, model.nq()), cache->X_WL);
+      cache->t = t;
+    }
+    const BodyGeometry& A = cm.links[static_cast<std::size_t>(body)];
+    const Eigen::Isometry3d& X_WA = cache->X_WL[static_cast<std::size_t>(link)];
+    const Eigen::Isometry3d I = Eigen::Isometry3d::Identity();
+    for (const BodyGeometry& O : cm.obstacles) {
+      // The bounding spheres and the hulls bound the mesh distance from below: beyond the
+      // margin (by more than FCL's rounding) they prove the mesh distance is too.
+      const double ds =
+          (X_WA * A.sphere_center - O.sphere_center).norm() - A.sphere_radius - O.sphere_radius;
+      if (ds > margin + kMeshGuard) continue;
+      if (hullDistanceLowerBound(A, X_WA, O, I) > margin + kMeshGuard) continue;
+      if (meshDistanceFcl(A, X_WA, O, I).distance < margin) return true;
+    }
+    return false;
+  };
 }
 
 std::vector<PairSpec> collisionPairs(const Plan& plan, const RobotModel& model,
@@ -198,8 +250,15 @@ std::vector<Violation> mergeStretches(std::vector<Violation> instants, double ga
 class Certifier {
  public:
   Certifier(const Plan& plan, const RobotModel& model, const CollisionModel& cm,
-            const PlanModelMap& map, const std::vector<PairSpec>& pairs, const VerifyOptions& opt)
-      : plan_(plan), model_(model), cm_(cm), map_(map), pairs_(pairs), opt_(opt) {
+            const PlanModelMap& map, const std::vector<PairSpec>& pairs, const VerifyOptions& opt,
+            bool time_stages)
+      : plan_(plan),
+        model_(model),
+        cm_(cm),
+        map_(map),
+        pairs_(pairs),
+        opt_(opt),
+        time_stages_(time_stages) {
     acc_.resize(pairs.size());
     for (std::size_t p = 0; p < pairs.size(); ++p) {
       PairResult& r = acc_[p].result;
@@ -217,6 +276,7 @@ class Certifier {
   }
 
   CertificationResult run() {
+    const auto start = std::chrono::steady_clock::now();
     std::vector<Node> stack;
     Node root{plan_.startTime(), plan_.endTime(), 0, {}};
     for (std::size_t p = 0; p < pairs_.size(); ++p) root.pending.push_back(static_cast<int>(p));
@@ -228,6 +288,11 @@ class Certifier {
     }
     CertificationResult out;
     out.nodes = nodes_;
+    stats_.nodes = nodes_;
+    stats_.exact_queries = exact_.queries;
+    stats_.total_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    out.stats = stats_;
     out.exact = exact_;
     out.clearance = std::move(clearance_);
     std::sort(out.clearance.begin(), out.clearance.end(),
@@ -318,14 +383,21 @@ class Certifier {
     ++nodes_;
     const double ta = node.ta, tb = node.tb, tm = 0.5 * (ta + tb);
     const PlanState s = plan_.state(tm);
-    forwardKinematics(model_, s.X_WB, modelConfiguration(map_, s, model_.nq()), X_WL_);
-    motionBounds(ta, tb, tm, s);
+    {
+      ScopedTimer timer(stats_.fk_s, time_stages_);
+      forwardKinematics(model_, s.X_WB, modelConfiguration(map_, s, model_.nq()), X_WL_);
+    }
+    {
+      ScopedTimer timer(stats_.motion_s, time_stages_);
+      motionBounds(ta, tb, tm, s);
+    }
     std::vector<int> next;
     for (int p : node.pending) {
       const PairSpec& spec = pairs_[static_cast<std::size_t>(p)];
       Accumulator& acc = acc_[static_cast<std::size_t>(p)];
       const double span = overlap(ta, tb, spec.spans);
       if (span <= 0) continue;  // not checked here
+      ++stats_.pair_visits;
       const bool active = inSpans(tm, spec.spans);
       const BodyGeometry& A = cm_.links[static_cast<std::size_t>(spec.body_a)];
       const Eigen::Isometry3d& X_A = X_WL_[static_cast<std::size_t>(A.link)];
@@ -351,6 +423,7 @@ class Certifier {
       bool contained = false;
       if (!B) {  // floor
         int vi = -1;
+        ++stats_.floor_queries;
         d = floorDistance(A, X_A, &vi);
         if (vi >= 0) {
           bd.p_WA = X_A * A.hull_vertices[static_cast<std::size_t>(vi)];
@@ -358,6 +431,7 @@ class Certifier {
         }
         if (active) record(p, tm, d, &bd);
         if (d - guard > need) {
+          ++stats_.floor_certified;
           certify(d);
           continue;
         }
@@ -366,17 +440,30 @@ class Certifier {
         const double ds = (X_A * A.sphere_center - X_B * B->sphere_center).norm() -
                           A.sphere_radius - B->sphere_radius;
         if (ds > need) {
+          ++stats_.sphere_certified;
           certify(ds);
           continue;
         }
-        const double dh = hullDistanceLowerBound(A, X_A, *B, X_B);
+        double dh = 0;
+        {
+          ScopedTimer timer(stats_.hull_s, time_stages_);
+          ++stats_.hull_queries;
+          dh = hullDistanceLowerBound(A, X_A, *B, X_B);
+        }
         if (dh > need) {
+          ++stats_.hull_certified;
           certify(dh);
           continue;
         }
-        bd = meshDistanceFcl(A, X_A, *B, X_B);
+        {
+          ScopedTimer timer(stats_.mesh_s, time_stages_);
+          ++stats_.mesh_queries;
+          bd = meshDistanceFcl(A, X_A, *B, X_B);
+        }
         d = bd.distance;
         if (dh == 0 && d > 0) {
+          ScopedTimer timer(stats_.containment_s, time_stages_);
+          ++stats_.containment_tests;
           // The hulls overlap but the surfaces do not meet: one body may be inside the other.
           contained = exactPointInMesh(X_A * A.mesh.vertices.front(), B->mesh, X_B) ||
                       exactPointInMesh(X_B * B->mesh.vertices.front(), A.mesh, X_A);
@@ -384,6 +471,7 @@ class Certifier {
         }
         if (active) record(p, tm, d, &bd);
         if (!contained && d - guard > need) {
+          ++stats_.mesh_certified;
           certify(d);
           continue;
         }
@@ -398,8 +486,12 @@ class Certifier {
         } else if (B && (std::abs(d - spec.margin) <= opt_.ambiguity_band_m || d <= 0)) {
           // Contacts and near-margin distances are re-decided exactly; a distance clearly below
           // the margin (by more than the band) is a violation on FCL's word alone.
-          const ExactDistanceDecision ex = exactDistanceBelow(
-              A.mesh, X_A, B->mesh, X_B, spec.margin, opt_.ambiguity_band_m + 1e-6);
+          ExactDistanceDecision ex;
+          {
+            ScopedTimer timer(stats_.exact_s, time_stages_);
+            ex = exactDistanceBelow(A.mesh, X_A, B->mesh, X_B, spec.margin,
+                                    opt_.ambiguity_band_m + 1e-6);
+          }
           ++exact_.queries;
           const bool fcl_below = d < spec.margin;
           if (ex.below_margin == fcl_below) {
@@ -467,6 +559,7 @@ class Certifier {
   const PlanModelMap& map_;
   const std::vector<PairSpec>& pairs_;
   const VerifyOptions& opt_;
+  const bool time_stages_;
   std::vector<Accumulator> acc_;
   std::vector<Eigen::Isometry3d> X_WL_;
   std::vector<double> excursion_, mu_;
@@ -474,6 +567,7 @@ class Certifier {
   std::vector<Violation> undecided_;
   ExactCheckStats exact_;
   std::size_t nodes_ = 0;
+  CertifyStats stats_;
 };
 
 }  // namespace
@@ -481,8 +575,8 @@ class Certifier {
 CertificationResult certifyCollisions(const Plan& plan, const RobotModel& model,
                                       const CollisionModel& cm, const PlanModelMap& map,
                                       const std::vector<PairSpec>& pairs,
-                                      const VerifyOptions& options) {
-  Certifier c(plan, model, cm, map, pairs, options);
+                                      const VerifyOptions& options, bool time_stages) {
+  Certifier c(plan, model, cm, map, pairs, options, time_stages);
   return c.run();
 }
 

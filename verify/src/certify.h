@@ -28,6 +28,20 @@ std::vector<PairSpec> collisionPairs(const Plan& plan, const RobotModel& model,
                                      const RobotProfile& profile, const CollisionModel& cm,
                                      const VerifyOptions& options);
 
+/** Where certification spent its time (wall clock, s; filled only when asked for) and how
+ *  often each stage ran: for profiling and the benchmark only, never for a decision. */
+struct CertifyStats {
+  std::size_t nodes = 0;        ///< bisection nodes (one FK and one motion bound each)
+  std::size_t pair_visits = 0;  ///< (node, pair) visits
+  std::size_t sphere_certified = 0;
+  std::size_t hull_queries = 0, hull_certified = 0;
+  std::size_t mesh_queries = 0, mesh_certified = 0;
+  std::size_t floor_queries = 0, floor_certified = 0;
+  std::size_t containment_tests = 0, exact_queries = 0;
+  double fk_s = 0, motion_s = 0, hull_s = 0, mesh_s = 0, containment_s = 0, exact_s = 0;
+  double total_s = 0;
+};
+
 /** What certification found. */
 struct CertificationResult {
   std::vector<PairResult> pairs;
@@ -36,12 +50,15 @@ struct CertificationResult {
   std::vector<ClearanceSample> clearance;
   ExactCheckStats exact;
   std::size_t nodes = 0;  ///< bisection nodes visited (FK evaluations)
+  CertifyStats stats;
 };
 
+/** Certifies the pairs; `time_stages` fills the wall times of CertificationResult::stats (the
+ *  counts are always filled). */
 CertificationResult certifyCollisions(const Plan& plan, const RobotModel& model,
                                       const CollisionModel& cm, const PlanModelMap& map,
                                       const std::vector<PairSpec>& pairs,
-                                      const VerifyOptions& options);
+                                      const VerifyOptions& options, bool time_stages = false);
 
 /** Mesh distance between two bodies at given poses by FCL (BVH), with witness points recomputed
  *  on the closest triangle pair; distance 0 when the surfaces meet. */
@@ -57,6 +74,13 @@ BodyDistance meshDistanceFcl(const BodyGeometry& a, const Eigen::Isometry3d& X_W
  *  tolerance subtracted; 0 when they overlap; -1 when a body has no hull. */
 double hullDistanceLowerBound(const BodyGeometry& a, const Eigen::Isometry3d& X_WA,
                               const BodyGeometry& b, const Eigen::Isometry3d& X_WB);
+
+/** The 3D oracle of the sagittal cross-validation: true when the link's mesh is closer than
+ *  options.obstacle_margin_m to an obstacle's at t (FCL mesh distance). The closure keeps the
+ *  last time's FK, so the six leg parts asked about one sample share one FK. */
+ObstacleProximity obstacleProximity(const Plan& plan, const RobotModel& model,
+                                    const CollisionModel& cm, const PlanModelMap& map,
+                                    const VerifyOptions& options);
 
 /** Height above the floor of the lowest vertex (exact for the mesh: hull vertices are mesh
  *  vertices), m; negative when below. */

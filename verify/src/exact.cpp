@@ -6,7 +6,9 @@
 #include <CGAL/intersections.h>
 #include <CGAL/squared_distance_3.h>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <limits>
 #include <vector>
 
@@ -16,10 +18,14 @@ namespace {
 
 using K = CGAL::Exact_predicates_exact_constructions_kernel;
 
+void pose(const TriangleMesh& m, const Eigen::Isometry3d& X, std::vector<Eigen::Vector3d>& v) {
+  v.resize(m.vertices.size());
+  for (std::size_t i = 0; i < m.vertices.size(); ++i) v[i] = X * m.vertices[i];
+}
+
 std::vector<Eigen::Vector3d> posed(const TriangleMesh& m, const Eigen::Isometry3d& X) {
   std::vector<Eigen::Vector3d> v;
-  v.reserve(m.vertices.size());
-  for (const Eigen::Vector3d& p : m.vertices) v.push_back(X * p);
+  pose(m, X, v);
   return v;
 }
 
@@ -29,7 +35,6 @@ Triangle3 tri(const std::vector<Eigen::Vector3d>& v, const std::array<int, 3>& t
 }
 
 K::Point_3 pt(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; }
-
 K::Triangle_3 ktri(const Triangle3& t) { return {pt(t[0]), pt(t[1]), pt(t[2])}; }
 
 Eigen::AlignedBox3d box(const Triangle3& t) {
@@ -39,53 +44,112 @@ Eigen::AlignedBox3d box(const Triangle3& t) {
   return b;
 }
 
+/** Error allowance of the double-precision triangle distance (triangleDistance on posed
+ *  coordinates of magnitude below 100 m: its rounding error is below 1e-12 m). A candidate
+ *  whose double distance is farther than this from 0 and from the margin is decided by it;
+ *  only those within it of a threshold are decided in exact arithmetic. */
+constexpr double kDoubleError = 1e-9;
+
+/** Per-thread scratch, so that a query allocates nothing once warmed up. */
+struct Scratch {
+  std::vector<Eigen::Vector3d> va, vb;
+  std::vector<Eigen::AlignedBox3d> boxes_a, boxes_b;
+  std::vector<std::size_t> near_a, near_b;
+  std::vector<std::pair<std::size_t, std::size_t>> straddling;  ///< candidates near the margin
+};
+
 }  // namespace
 
 ExactDistanceDecision exactDistanceBelow(const TriangleMesh& a, const Eigen::Isometry3d& X_WA,
                                          const TriangleMesh& b, const Eigen::Isometry3d& X_WB,
                                          double margin, double filter) {
-  const auto va = posed(a, X_WA), vb = posed(b, X_WB);
-  std::vector<Eigen::AlignedBox3d> boxes_b;
-  boxes_b.reserve(b.triangles.size());
-  for (const auto& t : b.triangles) boxes_b.push_back(box(tri(vb, t)));
+  thread_local Scratch s;
+  pose(a, X_WA, s.va);
+  pose(b, X_WB, s.vb);
   const double reach = std::max(margin, 0.0) + filter;
-  const K::FT margin2 = K::FT(std::max(margin, 0.0)) * K::FT(std::max(margin, 0.0));
+  const double m = std::max(margin, 0.0);
   ExactDistanceDecision out;
   out.distance = std::numeric_limits<double>::infinity();
-  bool have_best = false;
-  K::FT best2 = 0;
-  for (std::size_t i = 0; i < a.triangles.size(); ++i) {
-    const Triangle3 ta = tri(va, a.triangles[i]);
-    Eigen::AlignedBox3d ba = box(ta);
+  // Candidate pairs (i, k) have box(i) grown by reach meeting box(k). So k's box meets the
+  // grown box of all of A, and i's grown box meets the box of all such k: two linear culls
+  // before the pairwise one (none of them changes the candidate set).
+  auto boxes = [](const TriangleMesh& mesh, const std::vector<Eigen::Vector3d>& v,
+                  std::vector<Eigen::AlignedBox3d>& out_boxes) {
+    out_boxes.resize(mesh.triangles.size());
+    Eigen::AlignedBox3d all;
+    for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
+      out_boxes[i] = box(tri(v, mesh.triangles[i]));
+      all.extend(out_boxes[i]);
+    }
+    return all;
+  };
+  Eigen::AlignedBox3d all_a = boxes(a, s.va, s.boxes_a);
+  boxes(b, s.vb, s.boxes_b);
+  all_a.min().array() -= reach;
+  all_a.max().array() += reach;
+  s.near_b.clear();
+  Eigen::AlignedBox3d all_near_b;
+  for (std::size_t k = 0; k < s.boxes_b.size(); ++k)
+    if (all_a.intersects(s.boxes_b[k])) {
+      s.near_b.push_back(k);
+      all_near_b.extend(s.boxes_b[k]);
+    }
+  if (s.near_b.empty()) return out;
+  all_near_b.min().array() -= reach;
+  all_near_b.max().array() += reach;
+  s.near_a.clear();
+  for (std::size_t i = 0; i < s.boxes_a.size(); ++i)
+    if (all_near_b.intersects(s.boxes_a[i])) s.near_a.push_back(i);
+
+  s.straddling.clear();
+  bool below = false;  // some candidate is closer than the margin
+  for (std::size_t i : s.near_a) {
+    const Triangle3 ta = tri(s.va, a.triangles[i]);
+    Eigen::AlignedBox3d ba = s.boxes_a[i];
     ba.min().array() -= reach;
     ba.max().array() += reach;
-    for (std::size_t k = 0; k < b.triangles.size(); ++k) {
-      if (!ba.intersects(boxes_b[k])) continue;
-      const Triangle3 tb = tri(vb, b.triangles[k]);
-      if (triangleDistance(ta, tb).distance > reach) continue;
+    for (std::size_t k : s.near_b) {
+      if (!ba.intersects(s.boxes_b[k])) continue;
+      const Triangle3 tb = tri(s.vb, b.triangles[k]);
+      const double df = triangleDistance(ta, tb).distance;
+      if (df > reach) continue;
       ++out.candidates;
-      const K::Triangle_3 ka = ktri(ta), kb = ktri(tb);
-      if (!ka.is_degenerate() && !kb.is_degenerate() && CGAL::do_intersect(ka, kb)) {
-        out.intersecting = true;
-        out.below_margin = true;
-        out.distance = 0;
-        out.triangle_a = static_cast<int>(i);
-        out.triangle_b = static_cast<int>(k);
-        return out;
+      if (df <= kDoubleError) {  // may touch: the exact intersection test
+        const K::Triangle_3 ka = ktri(ta), kb = ktri(tb);
+        if (!ka.is_degenerate() && !kb.is_degenerate() && CGAL::do_intersect(ka, kb)) {
+          out.intersecting = true;
+          out.below_margin = true;
+          out.distance = 0;
+          out.triangle_a = static_cast<int>(i);
+          out.triangle_b = static_cast<int>(k);
+          return out;
+        }
       }
-      const K::FT d2 = CGAL::squared_distance(ka, kb);
-      if (!have_best || d2 < best2) {
-        have_best = true;
-        best2 = d2;
+      if (std::abs(df - m) <= kDoubleError)
+        s.straddling.emplace_back(i, k);
+      else if (df < m)
+        below = true;
+      if (df < out.distance) {
+        out.distance = df;
         out.triangle_a = static_cast<int>(i);
         out.triangle_b = static_cast<int>(k);
       }
     }
   }
-  if (have_best) {
-    out.distance = std::sqrt(CGAL::to_double(best2));
-    out.below_margin = margin > 0 ? best2 < margin2 : false;
+  if (margin > 0 && !below && !s.straddling.empty()) {
+    // Only candidates within the double error of the margin need the exact numbers.
+    const K::FT exact_margin2 = K::FT(m) * K::FT(m);
+    for (const auto& [i, k] : s.straddling) {
+      const K::FT d2 =
+          CGAL::squared_distance(ktri(tri(s.va, a.triangles[i])), ktri(tri(s.vb, b.triangles[k])));
+      if (d2 < exact_margin2) {
+        below = true;
+        out.distance = std::min(out.distance, std::sqrt(CGAL::to_double(d2)));
+        break;
+      }
+    }
   }
+  out.below_margin = margin > 0 && below;
   return out;
 }
 

@@ -9,9 +9,12 @@ namespace clearstep::detail {
 
 /** Exact answer to "is the distance between posed meshes A and B below `margin`?". Candidate
  *  triangle pairs are those whose double-precision distance is within `margin + filter` (the
- *  double distance is exact up to rounding far below `filter`); each candidate's squared
- *  distance is computed exactly (CGAL Epeck) on the posed double coordinates and compared with
- *  margin² exactly. */
+ *  double distance is exact up to rounding far below `filter`; two linear bounding-box culls
+ *  and a pairwise one find them). A candidate whose double distance is within 1e-9 m of 0 is
+ *  tested for intersection exactly (CGAL Epeck predicates on the posed double coordinates);
+ *  one within 1e-9 m of the margin has its squared distance computed exactly and compared
+ *  with margin² exactly; any other is decided by its double distance, whose rounding error is
+ *  orders of magnitude below 1e-9 m. `distance` is the smallest candidate's double distance. */
 struct ExactDistanceDecision {
   bool below_margin = false;  ///< some candidate pair is closer than margin (exactly)
   bool intersecting = false;  ///< some candidate pair intersects (exactly)

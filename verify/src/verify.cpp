@@ -191,20 +191,8 @@ VerificationReport verify(const Plan& plan, const RobotModel& model, const Robot
     report.sampled.push_back("kinematic consistency: at the planned frames' times");
   }
   if (options.check_sagittal && !scene.obstacles.empty()) {
-    const detail::ObstacleProximity proximity = [&](double t, int link) {
-      const int body = cm.body_of_link.at(static_cast<std::size_t>(link));
-      if (body < 0) return false;
-      const PlanState s = plan.state(t);
-      const auto X =
-          forwardKinematics(model, s.X_WB, detail::modelConfiguration(map, s, model.nq()));
-      const detail::BodyGeometry& A = cm.links[static_cast<std::size_t>(body)];
-      for (const detail::BodyGeometry& O : cm.obstacles)
-        if (detail::meshDistanceFcl(A, X[static_cast<std::size_t>(link)], O,
-                                    Eigen::Isometry3d::Identity())
-                .distance < options.obstacle_margin_m)
-          return true;
-      return false;
-    };
+    const detail::ObstacleProximity proximity =
+        detail::obstacleProximity(plan, model, cm, map, options);
     detail::crossValidateSagittal(plan, model, profile, scene, map, options, proximity, report);
     report.sampled.push_back("sagittal 2D cross-validation: at samples");
   }
