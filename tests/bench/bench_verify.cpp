@@ -325,6 +325,7 @@ void BM_VerifyStages(benchmark::State& state) {
     state.counters["n_floor"] = static_cast<double>(s.floor_queries);
     state.counters["n_contain"] = static_cast<double>(s.containment_tests);
     state.counters["n_exact"] = static_cast<double>(s.exact_queries);
+    state.counters["n_skipped"] = static_cast<double>(s.futile_skipped);
   }
 }
 BENCHMARK(BM_VerifyStages)->Unit(benchmark::kMillisecond)->Iterations(1);

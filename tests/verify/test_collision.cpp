@@ -292,5 +292,133 @@ TEST(Certification, TouchingIsNeverCertifiedSafe) {
   }
 }
 
+// ---- fast paths against their references -------------------------------------------------------
+
+TEST(ExactCheck, FilteredDecisionMatchesBruteForceNearContact) {
+  // Lumpy (non-convex) meshes posed at random near contact: the exact decision agrees with the
+  // brute-force double distance wherever that is clear of the thresholds by more than 1e-9, and
+  // a hint never changes the answer.
+  std::mt19937 rng(11);
+  const TriangleMesh a = lumpy(0.1, 21), b = lumpy(0.08, 22);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int intersecting = 0, below = 0, above = 0;
+  for (int i = 0; i < 150; ++i) {
+    const Eigen::Isometry3d XA = randomPose(rng, 0.05);
+    Eigen::Isometry3d XB = randomPose(rng, 0.0);
+    XB.translation() = XA.translation() + Eigen::Vector3d(0.17 + 0.05 * u(rng), 0.02 * u(rng), 0);
+    const MeshDistance brute = meshDistance(a, XA, b, XB);
+    const double margin = 0.01;
+    const auto ex = detail::exactDistanceBelow(a, XA, b, XB, margin, 1e-6);
+    if (brute.intersecting) {
+      EXPECT_TRUE(ex.intersecting) << i;
+      EXPECT_TRUE(ex.below_margin) << i;
+      ++intersecting;
+    } else if (brute.distance < margin - 1e-9) {
+      EXPECT_TRUE(ex.below_margin) << i;
+      EXPECT_FALSE(ex.intersecting) << i;
+      EXPECT_NEAR(ex.distance, brute.distance, 1e-9) << i;
+      ++below;
+    } else if (brute.distance > margin + 1e-9) {
+      EXPECT_FALSE(ex.below_margin) << i;
+    }
+    if (!brute.intersecting && brute.distance > margin) ++above;
+    // A hint (here: every fifth a wrong pair) gives the same answer.
+    const int ha = i % 5 == 0 ? 0 : brute.triangle_a, hb = i % 5 == 0 ? 3 : brute.triangle_b;
+    const auto hinted = detail::exactDistanceBelow(a, XA, b, XB, margin, 1e-6, ha, hb);
+    EXPECT_EQ(hinted.intersecting, ex.intersecting) << i;
+    EXPECT_EQ(hinted.below_margin, ex.below_margin) << i;
+  }
+  EXPECT_GT(intersecting, 10);
+  EXPECT_GT(below, 10);
+  EXPECT_GT(above, 10);
+}
+
+/** Certifies with and without skipping futile queries and checks that every decision agrees:
+ *  the skip changes only which instants are queried. */
+void expectSameDecisions(const Plan& plan, const RobotModel& model, const Scene& scene,
+                         double margin, double sample_period) {
+  const CollisionModel cm = detail::buildCollisionModel(model, scene);
+  VerifyOptions opt;
+  opt.obstacle_margin_m = margin;
+  opt.sample_period_s = sample_period;
+  std::vector<detail::PairSpec> pairs{
+      {CheckKind::Obstacle, 0, 0, margin, {{plan.startTime(), plan.endTime()}}}};
+  const auto full =
+      detail::certifyCollisions(plan, model, cm, identityMap(), pairs, opt, false, false);
+  const auto fast =
+      detail::certifyCollisions(plan, model, cm, identityMap(), pairs, opt, false, true);
+  ASSERT_EQ(full.pairs.size(), fast.pairs.size());
+  EXPECT_EQ(full.nodes, fast.nodes);  // the same bisection
+  for (std::size_t p = 0; p < full.pairs.size(); ++p) {
+    const PairResult &a = full.pairs[p], &b = fast.pairs[p];
+    EXPECT_EQ(a.violated, b.violated);
+    EXPECT_EQ(a.undecided, b.undecided);
+    EXPECT_DOUBLE_EQ(a.certified_fraction, b.certified_fraction);
+    EXPECT_DOUBLE_EQ(a.certified_lower_bound, b.certified_lower_bound);
+    EXPECT_LE(b.queries, a.queries);
+    // Fewer queried instants: the fast minimum is over a subset of the full one's instants.
+    EXPECT_GE(b.min_distance, a.min_distance - 1e-12);
+    if (a.violated) {
+      EXPECT_EQ(a.min_distance, b.min_distance);
+    }
+  }
+  ASSERT_EQ(full.violations.empty(), fast.violations.empty());
+  if (!full.violations.empty()) {
+    // The first violation is located to the sample period either way.
+    EXPECT_NEAR(full.violations.front().t, fast.violations.front().t, 2 * sample_period);
+  }
+  EXPECT_EQ(full.undecided.size(), fast.undecided.size());
+}
+
+TEST(Certification, SkippingFutileQueriesChangesNoDecision) {
+  const RobotModel cube = oneBodyRobot(makeBox({0.02, 0.02, 0.02}), Eigen::Vector3d::Zero());
+  // Tunnelling, clear motion, a slow approach to within the margin, and touching.
+  expectSameDecisions(linearPlan(0.01, {0.0, 0.0}, {1.0, 0.0}), cube, wallScene(0.5, 0.001), 0.01,
+                      1e-5);
+  expectSameDecisions(linearPlan(1.0, {0.0, 0.0}, {0.3, 0.5}), cube, wallScene(0.5, 0.001), 0.01,
+                      1e-3);
+  expectSameDecisions(linearPlan(2.0, {0.0, 0.0}, {0.47, 0.2}), cube, wallScene(0.5, 0.001), 0.01,
+                      1e-3);
+  const double x = 0.4995 - 0.01;
+  expectSameDecisions(linearPlan(1.0, {x, 0.0}, {x, 0.0}), cube, wallScene(0.5, 0.001), 0.0, 1e-3);
+  TriangleMesh rod = makeBox({0.01, 0.01, 0.5});
+  const RobotModel arm = oneBodyRobot(rod, Eigen::Vector3d(0, 0, -0.25));
+  Scene s;
+  const double r = 0.5 - 0.005 + 0.01;
+  s.obstacles.push_back({"corner",
+                         Eigen::Vector3d(-r * std::sin(M_PI / 4), 0, -r * std::cos(M_PI / 4)),
+                         Eigen::Vector3d(0.02, 0.02, 0.02)});
+  expectSameDecisions(linearPlan(0.02, {0.0, 0.0}, {0.0, M_PI / 2}), arm, s, 0.001, 1e-3);
+  // A lumpy body swinging past the wall's edge.
+  const RobotModel lump = oneBodyRobot(lumpy(0.05, 7), Eigen::Vector3d(0, 0, -0.2));
+  expectSameDecisions(linearPlan(1.0, {0.2, -1.0}, {0.3, 1.0}), lump, wallScene(0.5, 0.01), 0.005,
+                      1e-3);
+}
+
+TEST(Certification, CertifiedBoundHoldsUnderBruteForceSamplingAt0p1ms) {
+  // Independent oracle: the mesh distance by brute force over all triangle pairs every 0.1 ms
+  // never goes below the certified lower bound (nor the margin) of a certified pair.
+  const TriangleMesh mesh = lumpy(0.05, 8);
+  const RobotModel model = oneBodyRobot(mesh, Eigen::Vector3d(0, 0, -0.2));
+  const Plan plan = linearPlan(0.2, {0.0, -0.6}, {0.25, 0.6});
+  const Scene scene = wallScene(0.5, 0.01);
+  const auto r = certifyObstacle(plan, model, scene, 0.005);
+  ASSERT_EQ(r.pairs.size(), 1u);
+  ASSERT_DOUBLE_EQ(r.pairs[0].certified_fraction, 1.0);
+  ASSERT_FALSE(r.pairs[0].violated);
+  const CollisionModel cm = detail::buildCollisionModel(model, scene);
+  const detail::PlanModelMap map = identityMap();
+  double lowest = 1e9;
+  for (int k = 0; k <= 2000; ++k) {
+    const PlanState st = plan.state(1e-4 * k);
+    const auto X = forwardKinematics(model, st.X_WB, detail::modelConfiguration(map, st, 2));
+    const MeshDistance d = meshDistance(cm.links[0].mesh, X[static_cast<std::size_t>(2)],
+                                        cm.obstacles[0].mesh, Eigen::Isometry3d::Identity());
+    lowest = std::min(lowest, d.distance);
+  }
+  EXPECT_GE(lowest, r.pairs[0].certified_lower_bound - 1e-12);
+  EXPECT_GE(lowest, 0.005);
+  RecordProperty("lowest_sampled_m", std::to_string(lowest));
+}
 }  // namespace
 }  // namespace clearstep

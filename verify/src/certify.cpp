@@ -251,14 +251,16 @@ class Certifier {
  public:
   Certifier(const Plan& plan, const RobotModel& model, const CollisionModel& cm,
             const PlanModelMap& map, const std::vector<PairSpec>& pairs, const VerifyOptions& opt,
-            bool time_stages)
+            bool time_stages, bool skip_futile)
       : plan_(plan),
         model_(model),
         cm_(cm),
         map_(map),
         pairs_(pairs),
         opt_(opt),
-        time_stages_(time_stages) {
+        time_stages_(time_stages),
+        skip_futile_(skip_futile),
+        witness_(pairs.size(), {0, 0}) {
     acc_.resize(pairs.size());
     for (std::size_t p = 0; p < pairs.size(); ++p) {
       PairResult& r = acc_[p].result;
@@ -444,6 +446,23 @@ class Certifier {
           certify(ds);
           continue;
         }
+        if (skip_futile_ && tb - ta > opt_.sample_period_s &&
+            node.depth < opt_.max_bisection_depth) {
+          // An upper bound of the mesh distance: two mesh vertices (of the pair's last closest
+          // triangles). When it is within the requirement, neither the hull nor the mesh
+          // distance can certify this node, which is wider than the sample period and so is
+          // bisected whatever the instant tm shows: skip the queries (the decisions, so the
+          // bisection and what it certifies, are unchanged; tm is just not a queried instant).
+          const auto& [va, vb] = witness_[static_cast<std::size_t>(p)];
+          const double upper = (X_A * A.mesh.vertices[static_cast<std::size_t>(va)] -
+                                X_B * B->mesh.vertices[static_cast<std::size_t>(vb)])
+                                   .norm();
+          if (upper <= need) {
+            ++stats_.futile_skipped;
+            next.push_back(p);
+            continue;
+          }
+        }
         double dh = 0;
         {
           ScopedTimer timer(stats_.hull_s, time_stages_);
@@ -460,6 +479,10 @@ class Certifier {
           ++stats_.mesh_queries;
           bd = meshDistanceFcl(A, X_A, *B, X_B);
         }
+        if (bd.triangle_a >= 0 && bd.triangle_b >= 0)
+          witness_[static_cast<std::size_t>(p)] = {
+              A.mesh.triangles[static_cast<std::size_t>(bd.triangle_a)][0],
+              B->mesh.triangles[static_cast<std::size_t>(bd.triangle_b)][0]};
         d = bd.distance;
         if (dh == 0 && d > 0) {
           ScopedTimer timer(stats_.containment_s, time_stages_);
@@ -490,7 +513,7 @@ class Certifier {
           {
             ScopedTimer timer(stats_.exact_s, time_stages_);
             ex = exactDistanceBelow(A.mesh, X_A, B->mesh, X_B, spec.margin,
-                                    opt_.ambiguity_band_m + 1e-6);
+                                    opt_.ambiguity_band_m + 1e-6, bd.triangle_a, bd.triangle_b);
           }
           ++exact_.queries;
           const bool fcl_below = d < spec.margin;
@@ -560,6 +583,8 @@ class Certifier {
   const std::vector<PairSpec>& pairs_;
   const VerifyOptions& opt_;
   const bool time_stages_;
+  const bool skip_futile_;
+  std::vector<std::pair<int, int>> witness_;  ///< per pair: a mesh vertex of A and of B
   std::vector<Accumulator> acc_;
   std::vector<Eigen::Isometry3d> X_WL_;
   std::vector<double> excursion_, mu_;
@@ -575,8 +600,9 @@ class Certifier {
 CertificationResult certifyCollisions(const Plan& plan, const RobotModel& model,
                                       const CollisionModel& cm, const PlanModelMap& map,
                                       const std::vector<PairSpec>& pairs,
-                                      const VerifyOptions& options, bool time_stages) {
-  Certifier c(plan, model, cm, map, pairs, options, time_stages);
+                                      const VerifyOptions& options, bool time_stages,
+                                      bool skip_futile_queries) {
+  Certifier c(plan, model, cm, map, pairs, options, time_stages, skip_futile_queries);
   return c.run();
 }
 

@@ -38,6 +38,7 @@ struct CertifyStats {
   std::size_t mesh_queries = 0, mesh_certified = 0;
   std::size_t floor_queries = 0, floor_certified = 0;
   std::size_t containment_tests = 0, exact_queries = 0;
+  std::size_t futile_skipped = 0;  ///< visits whose queries could not certify (skipped)
   double fk_s = 0, motion_s = 0, hull_s = 0, mesh_s = 0, containment_s = 0, exact_s = 0;
   double total_s = 0;
 };
@@ -54,11 +55,18 @@ struct CertificationResult {
 };
 
 /** Certifies the pairs; `time_stages` fills the wall times of CertificationResult::stats (the
- *  counts are always filled). */
+ *  counts are always filled). `skip_futile_queries` (verify()'s default) skips the hull and
+ *  mesh queries at a node wider than the sample period when an upper bound of the mesh
+ *  distance (two posed mesh vertices) shows they cannot certify it: the bisection, every
+ *  certification decision and so the certified intervals and bounds are those of the full
+ *  path (false); only the queried instants are fewer, so min_distance, t_min, the clearance
+ *  profile, query counts and violation instants come from fewer instants (a violation stretch
+ *  is still found by the nodes of sample-period width that cover it). */
 CertificationResult certifyCollisions(const Plan& plan, const RobotModel& model,
                                       const CollisionModel& cm, const PlanModelMap& map,
                                       const std::vector<PairSpec>& pairs,
-                                      const VerifyOptions& options, bool time_stages = false);
+                                      const VerifyOptions& options, bool time_stages = false,
+                                      bool skip_futile_queries = true);
 
 /** Mesh distance between two bodies at given poses by FCL (BVH), with witness points recomputed
  *  on the closest triangle pair; distance 0 when the surfaces meet. */

@@ -62,13 +62,32 @@ struct Scratch {
 
 ExactDistanceDecision exactDistanceBelow(const TriangleMesh& a, const Eigen::Isometry3d& X_WA,
                                          const TriangleMesh& b, const Eigen::Isometry3d& X_WB,
-                                         double margin, double filter) {
+                                         double margin, double filter, int hint_a, int hint_b) {
+  ExactDistanceDecision out;
+  if (hint_a >= 0 && hint_b >= 0 && static_cast<std::size_t>(hint_a) < a.triangles.size() &&
+      static_cast<std::size_t>(hint_b) < b.triangles.size()) {
+    auto posedTri = [](const TriangleMesh& m, const Eigen::Isometry3d& X, int t) {
+      const auto& ids = m.triangles[static_cast<std::size_t>(t)];
+      return Triangle3{X * m.vertices[static_cast<std::size_t>(ids[0])],
+                       X * m.vertices[static_cast<std::size_t>(ids[1])],
+                       X * m.vertices[static_cast<std::size_t>(ids[2])]};
+    };
+    const K::Triangle_3 ka = ktri(posedTri(a, X_WA, hint_a)), kb = ktri(posedTri(b, X_WB, hint_b));
+    if (!ka.is_degenerate() && !kb.is_degenerate() && CGAL::do_intersect(ka, kb)) {
+      out.intersecting = true;
+      out.below_margin = true;
+      out.distance = 0;
+      out.triangle_a = hint_a;
+      out.triangle_b = hint_b;
+      out.candidates = 1;
+      return out;
+    }
+  }
   thread_local Scratch s;
   pose(a, X_WA, s.va);
   pose(b, X_WB, s.vb);
   const double reach = std::max(margin, 0.0) + filter;
   const double m = std::max(margin, 0.0);
-  ExactDistanceDecision out;
   out.distance = std::numeric_limits<double>::infinity();
   // Candidate pairs (i, k) have box(i) grown by reach meeting box(k). So k's box meets the
   // grown box of all of A, and i's grown box meets the box of all such k: two linear culls

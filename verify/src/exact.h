@@ -23,9 +23,13 @@ struct ExactDistanceDecision {
   std::size_t candidates = 0;
 };
 
+/** `hint_a`, `hint_b` (optional, e.g. FCL's closest triangles): a triangle pair tested for an
+ *  exact intersection first; when they intersect the answer is given at once (the answer is
+ *  the same as without the hint, only triangle_a/b may name another intersecting pair). */
 ExactDistanceDecision exactDistanceBelow(const TriangleMesh& a, const Eigen::Isometry3d& X_WA,
                                          const TriangleMesh& b, const Eigen::Isometry3d& X_WB,
-                                         double margin, double filter);
+                                         double margin, double filter, int hint_a = -1,
+                                         int hint_b = -1);
 
 /** Exact point-in-closed-mesh test (ray parity with exact predicates; rays that graze an edge or
  *  vertex are re-cast in another direction). Points on the surface count as inside. */
