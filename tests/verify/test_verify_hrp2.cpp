@@ -112,6 +112,43 @@ TEST_F(VerifyHrp2, JointOneDegreePastItsLimitForFiveMsIsUnsafe) {
   EXPECT_TRUE(found);
 }
 
+TEST_F(VerifyHrp2, ThreadsGiveTheSamePairResultsAsOneThread) {
+  // The elbow motion of the limit test, against a box the right foot penetrates: violations,
+  // certified pairs and bisection all occur.
+  const RobotModel& m = robot_->model;
+  const int qi = m.qIndex("RARM_JOINT3");
+  const Eigen::VectorXd stand = standingConfiguration(robot_->profile, m);
+  const Plan plan = test::planFromFunction(m, test::linspace(0, 1, 51), [&](double t) {
+    Eigen::VectorXd q = stand;
+    q[qi] -= 0.6 * t * t;
+    return test::FixturePose{test::standingBasePose(robot_->profile), q};
+  });
+  const Scene scene = boxAt(0.10, 0.02, 0.03);
+  const VerificationReport one = verify(plan, m, robot_->profile, scene);
+  VerifyOptions three;
+  three.threads = 3;
+  const VerificationReport par = verify(plan, m, robot_->profile, scene, three);
+  EXPECT_EQ(one.verdict, par.verdict);
+  EXPECT_EQ(one.verdict, Verdict::Unsafe);
+  ASSERT_EQ(one.pairs.size(), par.pairs.size());
+  for (std::size_t i = 0; i < one.pairs.size(); ++i) {
+    const PairResult &a = one.pairs[i], &b = par.pairs[i];
+    EXPECT_EQ(a.a + "/" + a.b, b.a + "/" + b.b);
+    EXPECT_EQ(a.min_distance, b.min_distance) << a.a << "/" << a.b;
+    EXPECT_EQ(a.t_min, b.t_min) << a.a << "/" << a.b;
+    EXPECT_EQ(a.certified_fraction, b.certified_fraction) << a.a << "/" << a.b;
+    EXPECT_EQ(a.certified_lower_bound, b.certified_lower_bound) << a.a << "/" << a.b;
+    EXPECT_EQ(a.queries, b.queries) << a.a << "/" << a.b;
+    EXPECT_EQ(a.violated, b.violated) << a.a << "/" << a.b;
+  }
+  ASSERT_EQ(one.violations.size(), par.violations.size());
+  for (std::size_t i = 0; i < one.violations.size(); ++i) {
+    EXPECT_EQ(one.violations[i].t, par.violations[i].t);
+    EXPECT_EQ(one.violations[i].a + one.violations[i].b, par.violations[i].a + par.violations[i].b);
+  }
+  EXPECT_EQ(one.exact.queries, par.exact.queries);
+}
+
 TEST_F(VerifyHrp2, InvalidOptionsAreRejectedWithTheirName) {
   const Plan plan = test::standingPlan(*robot_, 1.0);
   VerifyOptions o;

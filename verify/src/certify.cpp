@@ -11,9 +11,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <memory>
 #include <sstream>
+#include <thread>
 
 namespace clearstep::detail {
 
@@ -602,8 +604,80 @@ CertificationResult certifyCollisions(const Plan& plan, const RobotModel& model,
                                       const std::vector<PairSpec>& pairs,
                                       const VerifyOptions& options, bool time_stages,
                                       bool skip_futile_queries) {
-  Certifier c(plan, model, cm, map, pairs, options, time_stages, skip_futile_queries);
-  return c.run();
+  const std::size_t threads =
+      std::min<std::size_t>(static_cast<std::size_t>(std::max(options.threads, 1)), pairs.size());
+  if (threads <= 1) {
+    Certifier c(plan, model, cm, map, pairs, options, time_stages, skip_futile_queries);
+    return c.run();
+  }
+  // Threads: the pairs are dealt round-robin to the workers, each certifies its share over the
+  // whole plan (the same bisection per pair as one thread, FK not shared across workers), and
+  // the results are put back in pair order. The model and collision model are only read.
+  std::vector<std::vector<PairSpec>> share(threads);
+  std::vector<std::vector<std::size_t>> index(threads);
+  for (std::size_t p = 0; p < pairs.size(); ++p) {
+    share[p % threads].push_back(pairs[p]);
+    index[p % threads].push_back(p);
+  }
+  std::vector<CertificationResult> part(threads);
+  std::vector<std::exception_ptr> error(threads);
+  std::vector<std::thread> workers;
+  for (std::size_t k = 0; k < threads; ++k)
+    workers.emplace_back([&, k] {
+      try {
+        Certifier c(plan, model, cm, map, share[k], options, time_stages, skip_futile_queries);
+        part[k] = c.run();
+      } catch (...) {
+        error[k] = std::current_exception();
+      }
+    });
+  for (std::thread& w : workers) w.join();
+  for (const std::exception_ptr& e : error)
+    if (e) std::rethrow_exception(e);
+  CertificationResult out;
+  out.pairs.resize(pairs.size());
+  for (std::size_t k = 0; k < threads; ++k) {
+    CertificationResult& r = part[k];
+    for (std::size_t i = 0; i < r.pairs.size(); ++i) out.pairs[index[k][i]] = std::move(r.pairs[i]);
+    auto append = [](auto& to, auto& from) {
+      to.insert(to.end(), std::make_move_iterator(from.begin()),
+                std::make_move_iterator(from.end()));
+    };
+    append(out.violations, r.violations);
+    append(out.undecided, r.undecided);
+    append(out.clearance, r.clearance);
+    out.exact.queries += r.exact.queries;
+    out.exact.confirmed += r.exact.confirmed;
+    out.exact.disagreements += r.exact.disagreements;
+    append(out.exact.disagreement_list, r.exact.disagreement_list);
+    out.nodes += r.nodes;
+    CertifyStats& s = out.stats;
+    const CertifyStats& t = r.stats;
+    s.nodes += t.nodes;
+    s.pair_visits += t.pair_visits;
+    s.floor_queries += t.floor_queries;
+    s.floor_certified += t.floor_certified;
+    s.sphere_certified += t.sphere_certified;
+    s.hull_queries += t.hull_queries;
+    s.hull_certified += t.hull_certified;
+    s.mesh_queries += t.mesh_queries;
+    s.mesh_certified += t.mesh_certified;
+    s.containment_tests += t.containment_tests;
+    s.exact_queries += t.exact_queries;
+    s.futile_skipped += t.futile_skipped;
+    s.fk_s += t.fk_s;
+    s.motion_s += t.motion_s;
+    s.hull_s += t.hull_s;
+    s.mesh_s += t.mesh_s;
+    s.containment_s += t.containment_s;
+    s.exact_s += t.exact_s;
+    s.total_s = std::max(s.total_s, t.total_s);
+  }
+  const auto byTime = [](const auto& a, const auto& b) { return a.t < b.t; };
+  std::stable_sort(out.violations.begin(), out.violations.end(), byTime);
+  std::stable_sort(out.undecided.begin(), out.undecided.end(), byTime);
+  std::stable_sort(out.clearance.begin(), out.clearance.end(), byTime);
+  return out;
 }
 
 }  // namespace clearstep::detail

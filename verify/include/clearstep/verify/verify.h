@@ -43,7 +43,10 @@ struct VerifyOptions {
   bool check_sagittal = true, check_stance = true, check_limits = true;
   bool check_balance = true, check_kinematics = true;
   bool check_zmp = true;  ///< ZMP (dynamic) in addition to the CoM projection (quasi-static)
-  int threads = 1;        ///< worker threads for the collision checks
+  /** Worker threads for the collision certification: the pairs are shared out among them;
+   *  every pair's result is the same as with one thread (the clearance profile then holds one
+   *  sample per worker and queried instant). */
+  int threads = 1;
 
   /** @throws std::invalid_argument naming the option and its value when inconsistent:
    *  negative margins, non-positive periods, depth outside [1, 60], threads < 1, ... */
