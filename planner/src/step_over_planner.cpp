@@ -5,6 +5,7 @@
 #include "step_over_planner_motion.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -108,6 +109,11 @@ void validateStepOverOptions(const StepOverOptions& o) {
   nonNegative("min_waist_height", o.min_waist_height);
   positive("step_reduction", o.step_reduction);
   nonNegative("sagittal_clearance", o.sagittal_clearance);
+  nonNegative("sagittal_buffer", o.sagittal_buffer);
+  nonNegative("self_clearance", o.self_clearance);
+  nonNegative("swing_raise_step", o.swing_raise_step);
+  nonNegative("swing_max_raise", o.swing_max_raise);
+  nonNegative("single_support_com_margin", o.single_support_com_margin);
   nonNegative("floor_tolerance", o.floor_tolerance);
   nonNegative("p0_travel_threshold", o.p0_travel_threshold);
   positive("p0_raise_step", o.p0_raise_step);
@@ -223,8 +229,14 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
 
   const Eigen::Vector3d p_stand = robot.X_WB_stand.translation();
   double s_l = S.step_length_eq2;
+  std::array<double, 2> swing_raise = {0.0, 0.0};  // front, rear (swing_raise_step)
+  double raise_s_l = s_l;                          // the step length the raises belong to
   std::string last_failure;
   for (;;) {
+    if (s_l != raise_s_l) {
+      swing_raise = {0.0, 0.0};
+      raise_s_l = s_l;
+    }
     if (static_cast<int>(log.size()) >= o.max_attempts)
       return infeasible("gave up after " + std::to_string(log.size()) +
                         " attempts (max_attempts); last failure: " + last_failure);
@@ -244,6 +256,33 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
       p4 = Eigen::Vector3d(o.waist_travel_scale * x_p4, motion.rear_y, z);
       p1p = Eigen::Vector3d(s_l - o.waist_travel_scale * back, motion.front_y, z);
       p4p = Eigen::Vector3d(s_l, motion.front_y, z);
+      motion.rear_com_y = motion.rear_y;
+      motion.front_com_y = motion.front_y;
+      if (o.single_support_com_margin > 0) {
+        // Step 10 decision: the waist y of each single-support phase puts the CoM (standing
+        // upper body, at the Phase 2 end configuration) single_support_com_margin inside the
+        // stance sole's edge on the swing side; secant steps on the waist y.
+        const double half = 0.5 * robot.sole_width - o.single_support_com_margin;
+        const double toward = motion.front_y > motion.rear_y ? 1.0 : -1.0;
+        auto place = [&](Eigen::Vector3d& pa, Eigen::Vector3d& pb, double stance_y, double dir,
+                         double rear_x, double front_x, double& com_y) {
+          const double target = stance_y + dir * half;
+          double y = target;  // first guess: the waist where the CoM should be
+          for (int it = 0; it < 6; ++it) {
+            Eigen::Vector3d c;
+            Eigen::Vector3d trial = pa;
+            trial.y() = y;
+            if (!detail::comAtPhase2End(ctx, motion, trial, rear_x, front_x, c)) break;
+            const double err = target - c.y();
+            if (std::abs(err) < 1e-5) break;
+            y += err;  // the CoM follows the waist y with a gain a little under 1
+          }
+          pa.y() = pb.y() = y;
+          com_y = target;
+        };
+        place(p4, p1, motion.rear_y, toward, 0.0, s_l, motion.rear_com_y);
+        place(p1p, p4p, motion.front_y, -toward, 0.0, s_l, motion.front_com_y);
+      }
       Failure f =
           detail::phase2EndCheck(ctx, motion, p4, s_l, "p4", T.phase2_start, detail::kPhase2);
       if (!f)
@@ -271,9 +310,18 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
 
     // Steps 5-10: the swing feet and the waist of the single-support phases.
     detail::SwingInputs in1{
-        &front_leg, motion.front_y, p1, p4, T.phase1_start, o.durations.phase1, x_o, s_l, r_h};
+        &front_leg, motion.front_y, p1, p4, T.phase1_start, o.durations.phase1, x_o, s_l,
+        r_h,        o.interior};
     detail::SwingInputs in3{&rear_leg,          motion.rear_y, p1p, p4p, T.phase3_start,
-                            o.durations.phase3, x_o,           s_l, r_h};
+                            o.durations.phase3, x_o,           s_l, r_h, o.interior};
+    in1.interior.delta_z += swing_raise[0];
+    in1.interior.delta_z_far += swing_raise[0];
+    in3.interior.delta_z += swing_raise[1];
+    in3.interior.delta_z_far += swing_raise[1];
+    const std::string raise_text = swing_raise[0] > 0 || swing_raise[1] > 0
+                                       ? ", swing raise front " + fmt(swing_raise[0]) +
+                                             " m, rear " + fmt(swing_raise[1]) + " m"
+                                       : "";
     const detail::SwingPlan front = detail::planSwing(ctx, obstacle, in1);
     const detail::SwingPlan rear = front.ok ? detail::planSwing(ctx, obstacle, in3) : front;
     if (!front.ok || !rear.ok) {
@@ -341,8 +389,23 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
     }
     if (f) {
       last_failure = f.message;
-      log.push_back({tried + (raise > 0 ? ", p0 raised " + fmt(raise) + " m" : ""), f.message,
-                     "s_l -= " + fmt(o.step_reduction) + " m"});
+      // Step 12 decision (StepOverOptions::swing_raise_step): a collision of the swing leg of
+      // Phase 1 or 3 raises that foot's delta_z and delta'_z before the step is shrunk.
+      const bool front_swing = f.part == detail::kPhase1 && f.where.rfind(front_leg.name, 0) == 0;
+      const bool rear_swing = f.part == detail::kPhase3 && f.where.rfind(rear_leg.name, 0) == 0;
+      const int which = front_swing ? 0 : rear_swing ? 1 : -1;
+      if (f.kind == FailKind::Collision && which >= 0 && o.swing_raise_step > 0 &&
+          swing_raise[which] + o.swing_raise_step <= o.swing_max_raise + 1e-12) {
+        swing_raise[which] += o.swing_raise_step;
+        log.push_back({tried + raise_text + (raise > 0 ? ", p0 raised " + fmt(raise) + " m" : ""),
+                       f.message,
+                       std::string("step 8/12: the ") + (which == 0 ? "front" : "rear") +
+                           " foot's delta_z and delta'_z raised by " + fmt(swing_raise[which]) +
+                           " m in all"});
+        continue;
+      }
+      log.push_back({tried + raise_text + (raise > 0 ? ", p0 raised " + fmt(raise) + " m" : ""),
+                     f.message, "s_l -= " + fmt(o.step_reduction) + " m"});
       s_l -= o.step_reduction;
       continue;
     }
@@ -366,8 +429,10 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
     S.front_f3_moved = front.f3_clamped || front.f3_moved_back;
     S.rear_f3_moved = rear.f3_clamped || rear.f3_moved_back;
     S.min_com_margin = balance.min_margin;
+    S.min_self_clearance = balance.min_self_clearance;
     const Rect2 bare = detail::obstacleRect(x_o, w, h);
     S.min_sagittal_clearance = std::numeric_limits<double>::infinity();
+    S.min_mesh_clearance = std::numeric_limits<double>::infinity();
     S.min_knee_flexion = std::numeric_limits<double>::infinity();
     S.max_joint_speed_ratio = 0;
     for (const detail::Sample& s : samples) {
@@ -376,6 +441,11 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
             {&rear_leg, &s.rear}}) {
         S.min_sagittal_clearance = std::min(
             S.min_sagittal_clearance, detail::legRectDistance(st->posed, bare, o.close_shank_gap));
+        if (o.sagittal_meshes)
+          S.min_mesh_clearance =
+              std::min(S.min_mesh_clearance,
+                       detail::legMeshRectDistance(*leg, st->posed.X_WM, bare,
+                                                   std::numeric_limits<double>::infinity()));
         S.min_knee_flexion = std::min(S.min_knee_flexion, st->q[detail::kKnee]);
         for (std::size_t k = 0; k < 6; ++k)
           if (leg->speed[k] > 0)
@@ -392,8 +462,13 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
     log.push_back(
         {tried + (S.p0_used ? ", p0 raised " + fmt(S.p0_raise) + " m" : ""),
          "all checks passed: min sagittal clearance " + mm(S.min_sagittal_clearance) +
-             ", min CoM margin " + mm(S.min_com_margin) + ", min knee " + deg(S.min_knee_flexion) +
-             ", alpha2 " + deg(front.foot.control_points[1].alpha) + ", alpha3 " +
+             (o.sagittal_meshes ? " (outline), " + mm(S.min_mesh_clearance) + " (meshes)" : "") +
+             ", min CoM margin " + mm(S.min_com_margin) +
+             (o.self_clearance > 0
+                  ? ", min upper-body self clearance (lower bound) " + mm(S.min_self_clearance)
+                  : "") +
+             ", min knee " + deg(S.min_knee_flexion) + ", alpha2 " +
+             deg(front.foot.control_points[1].alpha) + ", alpha3 " +
              deg(front.foot.control_points[2].alpha) + ", p'1 rule: " + phase3_rule + notes,
          ""});
     S.attempts = static_cast<int>(log.size());

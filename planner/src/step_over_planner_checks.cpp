@@ -60,6 +60,7 @@ StepOverChecks checkStepOverPlan(const Plan& plan, const RobotModel& model,
   const Rect2 bare = detail::obstacleRect(*plan.obstacle_x, obs.depth, obs.height);
   StepOverChecks out;
   out.min_sagittal_clearance = std::numeric_limits<double>::infinity();
+  out.min_mesh_clearance = std::numeric_limits<double>::infinity();
   out.min_com_margin = std::numeric_limits<double>::infinity();
   out.min_swing_height = std::numeric_limits<double>::infinity();
   const double t0 = plan.startTime(), t1 = plan.endTime();
@@ -83,13 +84,23 @@ StepOverChecks checkStepOverPlan(const Plan& plan, const RobotModel& model,
       if (!hit.empty()) record(out, t, "sagittal", leg->name + " " + hit, 0.0);
       out.min_sagittal_clearance = std::min(
           out.min_sagittal_clearance, detail::legRectDistance(posed, bare, o.close_shank_gap));
+      if (o.sagittal_meshes) {
+        detail::poseLegMeshes(*leg, X_WL, posed.X_WM);
+        std::string mesh_part;
+        const double d = detail::legMeshRectDistance(
+            *leg, posed.X_WM, bare, std::numeric_limits<double>::infinity(), &mesh_part);
+        out.min_mesh_clearance = std::min(out.min_mesh_clearance, d);
+        if (d < o.sagittal_clearance)
+          record(out, t, "sagittal", leg->name + " " + mesh_part + " (mesh)", d);
+      }
       const bool stance =
           s.support == Support::Double || (s.support == Support::Right) == (leg == &robot.right);
       if (stance) {
         detail::soleCorners(robot, X_WL[static_cast<std::size_t>(leg->foot_link)] * leg->X_FS,
                             corners);
       } else {
-        const double low = detail::footLowestZ(posed);
+        double low = detail::footLowestZ(posed);
+        if (o.sagittal_meshes) low = std::min(low, detail::legMeshLowestZ(*leg, posed.X_WM));
         out.min_swing_height = std::min(out.min_swing_height, low);
         if (low < -o.floor_tolerance) record(out, t, "floor", leg->name + " foot", -low);
       }

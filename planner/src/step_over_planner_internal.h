@@ -33,6 +33,17 @@ struct FastLegGeometry {
   std::array<bool, 6> revolute_limited{};
 };
 
+/** The collision meshes of one link of a leg, for the 3D-conservative sagittal check
+ *  (StepOverOptions::sagittal_meshes). */
+struct LegMesh {
+  int link = -1;        ///< model link index
+  int path_index = -1;  ///< index into LegData::path of the joint whose child the link is
+  std::string part;     ///< "thigh", "shank", "ankle", "foot", or the link name
+  std::vector<Eigen::Vector3d> p_L;           ///< vertices of all its meshes in the link frame, m
+  std::vector<std::array<int, 3>> triangles;  ///< indices into p_L
+  std::array<Eigen::Vector3d, 8> box_L;       ///< corners of the vertices' bounding box in L, m
+};
+
 /** One leg of the robot as the planner uses it. */
 struct LegData {
   std::string name;  ///< "right" / "left"
@@ -49,6 +60,7 @@ struct LegData {
   std::array<double, 6> lower{}, upper{}, speed{};  ///< limits of the chain's joints
   std::array<bool, 6> has_limits{};
   FastLegGeometry fast;
+  std::vector<LegMesh> meshes;  ///< every link on the path with collision geometry
 };
 
 /** Fills leg.fast when the chain has the HRP-2 structure (leg.chain.analytic). */
@@ -77,6 +89,7 @@ RobotData makeRobotData(const RobotModel& model, const RobotProfile& profile);
 /** Poses of the leg links and the leg Jacobian at one configuration. */
 struct LegFrames {
   Eigen::Isometry3d X_WThigh, X_WShank, X_WAnkle, X_WFoot;
+  std::vector<Eigen::Isometry3d> X_WPath;  ///< pose of the child link of each LegData::path joint
   /** Jacobian of the foot link origin (rows: linear, angular velocity in W) w.r.t. the six chain
    *  joints, for a base that neither moves nor rotates. */
   Eigen::Matrix<double, 6, 6> J;
@@ -110,6 +123,7 @@ struct PosedLeg {
   std::vector<Point2> shank;
   std::array<Point2, 2> gap;  ///< knee origin to ankle origin
   std::array<Point2, 3> foot;
+  std::vector<Eigen::Isometry3d> X_WM;  ///< pose of each of LegData::meshes (world)
 };
 
 /** Projects a 3D point onto the sagittal plane. */
@@ -133,6 +147,43 @@ std::string legHitsObstacle(const PosedLeg& leg, const Rect2& rect, double clear
 
 /** Euclidean distance between the posed leg and the rectangle in x-z (0 when they meet), m. */
 double legRectDistance(const PosedLeg& leg, const Rect2& rect, bool close_shank_gap);
+
+/** The leg's LegMesh list (model collision geometry of every link on leg.path). */
+std::vector<LegMesh> makeLegMeshes(const RobotModel& model, const LegData& leg);
+/** The poses of leg.meshes from the leg frames, or from full-model link poses. */
+void poseLegMeshes(const LegData& leg, const LegFrames& frames, std::vector<Eigen::Isometry3d>& X);
+void poseLegMeshes(const LegData& leg, const std::vector<Eigen::Isometry3d>& X_WL,
+                   std::vector<Eigen::Isometry3d>& X);
+/** Smallest x-z distance between the sagittal projection of the leg's posed collision meshes and
+ *  the rectangle (0 when they meet), m; a lower bound of their 3D distance from a box whose
+ *  y-extent covers the leg. Meshes whose bounding box is at least `cutoff` away are skipped, so
+ *  the result is exact below `cutoff` and otherwise only known to be >= cutoff (possibly inf).
+ *  `part` (when given) receives the LegMesh::part of the closest mesh. */
+double legMeshRectDistance(const LegData& leg, const std::vector<Eigen::Isometry3d>& X_WM,
+                           const Rect2& rect, double cutoff, std::string* part = nullptr);
+/** Lowest world z of the foot link's mesh vertices, m (inf when it has none). */
+double legMeshLowestZ(const LegData& leg, const std::vector<Eigen::Isometry3d>& X_WM);
+
+/** The link pairs of the upper-body self-clearance check (StepOverOptions::self_clearance):
+ *  every pair of links with collision geometry of which at least one is moved by
+ *  `moving_joints` (joint indices) and whose relative pose they change, less the profile's
+ *  exclusions. */
+struct SelfClearance {
+  struct Body {
+    int link = -1;
+    std::vector<Eigen::Vector3d> p_L;  ///< collision mesh vertices in the link frame, m
+  };
+  std::vector<Body> bodies;
+  std::vector<std::pair<int, int>> pairs;  ///< indices into bodies
+};
+SelfClearance makeSelfClearance(const RobotModel& model, const RobotProfile& profile,
+                                const std::vector<int>& moving_joints);
+/** The smallest lower bound of the pairs' distances at the link poses X_WL, m; a pair whose bound
+ *  reaches `enough` is not refined further (the result is then only known to be >= enough).
+ *  `pair` receives "LINK_A / LINK_B" of the smallest. */
+double selfClearance(const RobotModel& model, const SelfClearance& sc,
+                     const std::vector<Eigen::Isometry3d>& X_WL, double enough,
+                     std::string* pair = nullptr);
 
 /** Lowest z of the posed foot triangle, m. */
 double footLowestZ(const PosedLeg& leg);

@@ -3,6 +3,7 @@
 // assembly of the Plan.
 #include "step_over_planner_motion.h"
 
+#include <clearstep/geometry/kinematics.h>
 #include <clearstep/geometry/leg_ik.h>
 
 #include <Eigen/LU>
@@ -122,6 +123,7 @@ Failure solveLegAt(const CheckContext& ctx, const LegData& leg, const Eigen::Vec
     }
   }
   poseLeg(*robot.profile, out.frames, out.posed);
+  if (ctx.options->sagittal_meshes) poseLegMeshes(leg, out.frames, out.posed.X_WM);
   return {};
 }
 
@@ -231,7 +233,25 @@ Failure evaluateSample(const CheckContext& ctx, const Motion& m, double t, Sampl
                   " m of the obstacle at " + at(t, out.part);
       return f;
     }
-    const double low = footLowestZ(state->posed);
+    if (o.sagittal_meshes) {
+      const double need = o.sagittal_clearance + o.sagittal_buffer;
+      std::string mesh_part;
+      const double d = legMeshRectDistance(*leg, state->posed.X_WM, ctx.rect, need, &mesh_part);
+      if (d < need) {
+        Failure f;
+        f.kind = FailKind::Collision;
+        f.t = t;
+        f.part = out.part;
+        f.where = leg->name + " " + mesh_part;
+        f.message = "sagittal collision (collision meshes): the " + f.where +
+                    " mesh projected onto x-z is " + fmt(d * 1000, 2) +
+                    " mm from the obstacle, less than clearance + buffer = " + fmt(need * 1000, 2) +
+                    " mm at " + at(t, out.part);
+        return f;
+      }
+    }
+    double low = footLowestZ(state->posed);
+    if (o.sagittal_meshes) low = std::min(low, legMeshLowestZ(*leg, state->posed.X_WM));
     if (low < -o.floor_tolerance) {
       Failure f;
       f.kind = FailKind::Floor;
@@ -244,6 +264,25 @@ Failure evaluateSample(const CheckContext& ctx, const Motion& m, double t, Sampl
     }
   }
   return {};
+}
+
+bool comAtPhase2End(const CheckContext& ctx, const Motion& m, const Eigen::Vector3d& p,
+                    double rear_x, double front_x, Eigen::Vector3d& com) {
+  const RobotData& robot = *ctx.robot;
+  const double h_f = robot.ankle_height;
+  Eigen::VectorXd q = robot.q_stand;
+  LegState s;
+  const SagittalPose rest{};
+  for (const auto& [leg, x, y] :
+       {std::tuple<const LegData*, double, double>{m.rear_leg, rear_x, m.rear_y},
+        std::tuple<const LegData*, double, double>{m.front_leg, front_x, m.front_y}}) {
+    const SagittalPose pose{x, h_f, 0.0};
+    if (solveLegAt(ctx, *leg, p, Eigen::Vector3d::Zero(), y, pose, rest, 0.0, kPhase2, s))
+      return false;
+    for (std::size_t k = 0; k < 6; ++k) q[leg->chain.q[k]] = s.q[k];
+  }
+  com = centerOfMass(*robot.model, forwardKinematics(*robot.model, translation(p), q));
+  return true;
 }
 
 Failure phase2EndCheck(const CheckContext& ctx, const Motion& m, const Eigen::Vector3d& p,
@@ -336,7 +375,7 @@ SwingPlan planSwing(const CheckContext& ctx, const Obstacle& obstacle, const Swi
     const double change = std::max(std::abs(a2 - alpha2), std::abs(a3 - alpha3));
     alpha2 = a2;
     alpha3 = a3;
-    ip = interiorPoints(in.x_o, in.s_l, obstacle, alpha2, alpha3, foot, o.interior);
+    ip = interiorPoints(in.x_o, in.s_l, obstacle, alpha2, alpha3, foot, in.interior);
     if (change < o.sole_angle_tolerance) {
       converged = true;
       break;
@@ -361,14 +400,15 @@ SwingPlan planSwing(const CheckContext& ctx, const Obstacle& obstacle, const Swi
   // lowered to the largest angle that keeps the heel delta'_x beyond it (z3 follows from the
   // same formula), never above the rule's r_h alpha3_max.
   const FootLever heel = heelLever(foot);
-  const double heel_x = in.x_o + obstacle.depth + o.interior.delta_x_far;
+  const double heel_x = in.x_o + obstacle.depth + in.interior.delta_x_far;
   auto f3At = [&](double x3) {
     double a3 = alpha3;
     const double c = (x3 - heel_x) / heel.length;
     if (c < 1) a3 = std::min(a3, c <= -1 ? -kPi : heel.angle - std::acos(c));
     a3 = std::clamp(a3, -o.max_sole_angle, o.max_sole_angle);
     return SagittalPose{
-        x3, obstacle.height + heel.length * std::sin(heel.angle - a3) + o.interior.delta_z_far, a3};
+        x3, obstacle.height + heel.length * std::sin(heel.angle - a3) + in.interior.delta_z_far,
+        a3};
   };
   std::array<SagittalPose, 4> cp = {f1, ip.f2, f3At(ip.f3.x), f4};
   auto fit = [&](const std::array<SagittalPose, 4>& c) {
@@ -423,7 +463,27 @@ BalancePass balancePass(const CheckContext& ctx, const Motion& m,
   const RobotData& robot = *ctx.robot;
   const RobotModel& model = *robot.model;
   const StepOverOptions& o = *ctx.options;
-  UpperBodyBalancer balancer(model, robot.profile->upper_body_joints, o.balance);
+  // The joints the controller may move (StepOverOptions::balance_pitch_joints_only): with the
+  // option, those whose axis is the waist's y axis in the zero configuration.
+  std::vector<std::string> joint_names;
+  std::vector<int> joint_indices;
+  {
+    const auto X0 =
+        forwardKinematics(model, Eigen::Isometry3d::Identity(), model.zeroConfiguration());
+    for (const std::string& name : robot.profile->upper_body_joints) {
+      const auto j = model.findJoint(name);
+      if (j && o.balance_pitch_joints_only) {
+        const Joint& joint = model.joints()[static_cast<std::size_t>(*j)];
+        const Eigen::Vector3d axis = X0[static_cast<std::size_t>(joint.parent_link)].linear() *
+                                     joint.X_PJ.linear() * joint.axis_J;
+        if (!(std::abs(axis.y()) > 1.0 - 1e-9)) continue;
+      }
+      joint_names.push_back(name);
+      if (j) joint_indices.push_back(*j);
+    }
+    if (joint_names.empty()) joint_names = robot.profile->upper_body_joints;
+  }
+  UpperBodyBalancer balancer(model, joint_names, o.balance);
   BalancePass out;
   const std::size_t n = samples.size();
   out.q.resize(n);
@@ -444,7 +504,9 @@ BalancePass balancePass(const CheckContext& ctx, const Motion& m,
       hull({{0.0, m.rear_y}, {0.0, m.front_y}}), hull({{0.0, m.rear_y}}),
       hull({{0.0, m.rear_y}, {s_l, m.front_y}}), hull({{s_l, m.front_y}}),
       hull({{s_l, m.rear_y}, {s_l, m.front_y}})};
-  const Eigen::Vector2d c_rear = centre(0.0, m.rear_y), c_front = centre(s_l, m.front_y);
+  // Single-support references: the stance sole's centre in x, the planned CoM y in y
+  // (StepOverOptions::single_support_com_margin).
+  const Eigen::Vector2d c_rear = centre(0.0, m.rear_com_y), c_front = centre(s_l, m.front_com_y);
   const Eigen::Vector2d c_end = 0.5 * (centre(s_l, m.rear_y) + c_front);
   auto progress = [](double t0, double t1) {
     return fitTwoQuartics({0.0, 0.5, 1.0}, {t0, 0.5 * (t0 + t1), t1});
@@ -517,6 +579,29 @@ BalancePass balancePass(const CheckContext& ctx, const Motion& m,
       box(a, b);
       box(b, a);
       for (std::size_t k = 0; k < n; ++k) out.q[k][qi] = a[k];
+    }
+  }
+
+  // The self-clearance check on the final motion (StepOverOptions::self_clearance).
+  out.min_self_clearance = std::numeric_limits<double>::infinity();
+  if (o.self_clearance > 0) {
+    const SelfClearance sc = makeSelfClearance(model, *robot.profile, joint_indices);
+    std::vector<Eigen::Isometry3d> X_WL;
+    for (std::size_t k = 0; k < n; ++k) {
+      const Sample& s = samples[k];
+      forwardKinematics(model, translation(s.p_WB), out.q[k], X_WL);
+      std::string pair;
+      const double d = selfClearance(model, sc, X_WL, o.self_clearance, &pair);
+      out.min_self_clearance = std::min(out.min_self_clearance, d);
+      if (d < o.self_clearance && !out.failure) {
+        out.failure.kind = FailKind::SelfCollision;
+        out.failure.t = s.t;
+        out.failure.part = s.part;
+        out.failure.where = pair;
+        out.failure.message = "self clearance: " + pair + " may be as close as " +
+                              fmt(std::max(d, 0.0) * 1000, 2) + " mm (lower bound; required " +
+                              fmt(o.self_clearance * 1000, 1) + " mm) at " + at(s.t, s.part);
+      }
     }
   }
 

@@ -25,6 +25,9 @@ struct Motion {
   FootTrajectory front, rear;                 ///< swing feet of Phases 1 and 3 (held outside)
   std::array<WaistTrajectory, kParts> waist;  ///< p_WB(t) of each part
   double front_y = 0, rear_y = 0;             ///< m
+  /** CoM y the waist placement aims at in Phases 1 (rear stance) and 3 (front stance), m: the
+   *  balance reference's y in single support. */
+  double rear_com_y = 0, front_com_y = 0;
   const LegData* front_leg = nullptr;
   const LegData* rear_leg = nullptr;
   /** The part containing t (the later one at a boundary). */
@@ -49,7 +52,18 @@ struct Sample {
 };
 
 /** Why a check failed. */
-enum class FailKind { None, Ik, Knee, KneeUpper, Speed, Collision, Floor, Balance, Geometry };
+enum class FailKind {
+  None,
+  Ik,
+  Knee,
+  KneeUpper,
+  Speed,
+  Collision,
+  Floor,
+  Balance,
+  SelfCollision,
+  Geometry
+};
 
 struct Failure {
   FailKind kind = FailKind::None;
@@ -71,6 +85,11 @@ struct CheckContext {
 /** Evaluates the motion at t: waist, feet, IK of both legs, joint velocities, and the checks of
  *  steps 11/12/14 at that instant (limits, knee bound, speeds, sagittal collision, floor). */
 Failure evaluateSample(const CheckContext& ctx, const Motion& motion, double t, Sample& out);
+
+/** The whole-body CoM (standing upper body) with the waist at p and the feet flat on the floor
+ *  at rear_x and front_x; false when a leg cannot reach. */
+bool comAtPhase2End(const CheckContext& ctx, const Motion& m, const Eigen::Vector3d& p,
+                    double rear_x, double front_x, Eigen::Vector3d& com);
 
 /** Leg IK with the feet flat on the floor at rear x = 0 and front x = s_l and the waist at p
  *  (step 11). */
@@ -103,16 +122,18 @@ struct SwingInputs {
   Eigen::Vector3d waist_start, waist_end;  ///< p1 and p4 (or p'1 and p'4), m
   double t_start = 0, duration = 0;        ///< s
   double x_o = 0, s_l = 0, r_h = 0;
+  InteriorPointOptions interior;  ///< step 8 margins of this foot (options + any swing raise)
 };
 
 SwingPlan planSwing(const CheckContext& ctx, const Obstacle& obstacle, const SwingInputs& in);
 
 /** The resolved-momentum pass over the waypoints (step 15) and its balance check. */
 struct BalancePass {
-  Failure failure;                   ///< kind Balance when the CoM leaves the polygon
+  Failure failure;  ///< kind SelfCollision or Balance (the first self-clearance failure wins)
   std::vector<Eigen::VectorXd> q;    ///< full configuration per waypoint
   std::vector<Eigen::Vector3d> com;  ///< p_WCm per waypoint, m
   double min_margin = 0;             ///< m
+  double min_self_clearance = 0;     ///< lower bound over the waypoints, m (inf when off)
 };
 
 BalancePass balancePass(const CheckContext& ctx, const Motion& motion,

@@ -68,6 +68,7 @@ LegData makeLeg(const RobotModel& model, const RobotProfile& profile, const LegP
     d.speed[k] = j.limits.velocity;
   }
   prepareFastIk(model, d);
+  d.meshes = makeLegMeshes(model, d);
   return d;
 }
 
@@ -167,8 +168,9 @@ void legFrames(const RobotModel& model, const LegData& leg, const Eigen::Isometr
   Eigen::Isometry3d X = X_WB;
   std::array<Eigen::Vector3d, 6> axis, origin;
   std::size_t k = 0;
-  for (int ji : leg.path) {
-    const Joint& j = jointAt(model, ji);
+  out.X_WPath.resize(leg.path.size());
+  for (std::size_t pi = 0; pi < leg.path.size(); ++pi) {
+    const Joint& j = jointAt(model, leg.path[pi]);
     X = X * j.X_PJ;
     if (j.type != JointType::Fixed) {
       axis[k] = X.linear() * j.axis_J;
@@ -176,6 +178,7 @@ void legFrames(const RobotModel& model, const LegData& leg, const Eigen::Isometr
       X = X * jointMotion(j, q[k]);
       ++k;
     }
+    out.X_WPath[pi] = X;
     if (j.child_link == leg.thigh_link) out.X_WThigh = X;
     if (j.child_link == leg.shank_link) out.X_WShank = X;
     if (j.child_link == leg.ankle_link) out.X_WAnkle = X;

@@ -42,6 +42,8 @@ struct PlanArgs {
   std::string phase3_start = "table";
   bool no_foot_roll = false;
   bool no_shank_gap = false;
+  bool no_sagittal_meshes = false;
+  bool all_balance_joints = false;
   // Angles on the command line in degrees.
   double sole_tolerance_deg = 0, ankle_margin_deg = 0, max_sole_deg = 0, min_knee_deg = 0,
          limit_margin_deg = 0, max_deviation_deg = 0;
@@ -87,6 +89,8 @@ StepOverOptions finalOptions(const PlanArgs& a) {
   o.phase3_start_from_table = a.phase3_start == "table";
   o.swing_foot_roll = !a.no_foot_roll;
   o.close_shank_gap = !a.no_shank_gap;
+  o.sagittal_meshes = !a.no_sagittal_meshes;
+  o.balance_pitch_joints_only = !a.all_balance_joints;
   o.sole_angle_tolerance = a.sole_tolerance_deg * kDeg;
   o.ankle_limit_margin = a.ankle_margin_deg * kDeg;
   o.max_sole_angle = a.max_sole_deg * kDeg;
@@ -247,6 +251,21 @@ void addPlanCommand(CLI::App& app, int* exit_code) {
   cmd->add_option("--clearance", o.sagittal_clearance,
                   "Step 12: sagittal leg-obstacle clearance, m (0: touching test)")
       ->capture_default_str();
+  cmd->add_option("--sagittal-buffer", o.sagittal_buffer,
+                  "Step 12: extra distance the projected leg meshes keep beyond --clearance, m")
+      ->capture_default_str();
+  cmd->add_option("--self-clearance", o.self_clearance,
+                  "Step 15: upper-body self clearance (lower bound) at every waypoint, m (0: off)")
+      ->capture_default_str();
+  cmd->add_option("--single-support-com-margin", o.single_support_com_margin,
+                  "Step 10: the waist y in single support puts the CoM this far inside the stance "
+                  "sole's edge on the swing side, m (0: the waist above the sole centre)")
+      ->capture_default_str();
+  cmd->add_flag("--no-sagittal-meshes", a->no_sagittal_meshes,
+                "Step 12: check the profile's planar outline only, not the projected leg meshes");
+  cmd->add_flag("--all-balance-joints", a->all_balance_joints,
+                "Step 15: let the balance control move every upper-body joint, not only the pitch "
+                "joints");
   cmd->add_flag("--no-shank-gap", a->no_shank_gap,
                 "Step 12: do not close the shank outline with the knee-ankle segment");
   cmd->add_option("--floor-tolerance", o.floor_tolerance,

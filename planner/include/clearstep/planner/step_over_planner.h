@@ -58,6 +58,9 @@
  * corners in floating point; clearance 0 is the paper's exact touching test), the swing foot not
  * below the floor, each swing foot's x(t) non-decreasing (exact, from the polynomial's
  * derivative) and the CoM ground projection inside the support polygon by balance_margin.
+ * With StepOverOptions::sagittal_meshes (default) the leg links' collision meshes, projected onto
+ * x-z, must also keep sagittal_clearance + sagittal_buffer from the obstacle rectangle (a lower
+ * bound of the 3D distance) and the swing foot's mesh must stay above the floor.
  * checkStepOverPlan() re-runs the sagittal, floor and balance checks on a finished Plan at any
  * sampling period (tests use 1 ms).
  */
@@ -164,6 +167,17 @@ struct StepOverOptions {
   /** Step 9 **decision**: chord-length knots. */
   FootTrajectoryOptions foot;
 
+  /** Step 10 **decision** (ours), replacing "the waist above the stance ankle": in each
+   *  single-support phase the waist y is placed so that the whole-body CoM (standing upper body,
+   *  legs at the Phase 2 end configuration p4 or p'1) lies this far inside the stance sole's edge
+   *  on the swing-foot side, m (30 mm: 39 mm from the sole centre for HRP-2's 138 mm sole); the
+   *  single-support balance reference r~ takes the same y. With the waist above the sole centre
+   *  the swing leg is spread sideways by the whole foot spacing: for the 50 x 200 mm box the front
+   *  leg's hip-ankle distance at p4 was 0.604 m, beyond its 0.6 m reach with the knee at 15 deg,
+   *  and in Phase 3 the rear leg rolled by 11.3 deg swung its shank's lateral faces 10.8 mm
+   *  below the sagittal outline (the 1.74 mm 3D clearance of the 50 x 150 mm plan). Moving the
+   *  waist towards the swing foot reduces both. 0: the waist above the stance sole's centre. */
+  double single_support_com_margin = 0.03;
   /** Step 10 **decision**: how far the waist moves in x in the single-support phases, as a share
    *  of eq. (5)'s: p4.x = s * x_p4 and p'1.x = s_l - s * (s_l - x_p'1). 1 is the paper's
    *  simulation; smaller values give its experiment ("the waist moves little"), which is where
@@ -191,6 +205,33 @@ struct StepOverOptions {
    *  sagittal plane (Euclidean; see the file doc), m: the verifier's default obstacle margin, so
    *  that accepted plans are meant to be certifiable in 3D; 0 gives the paper's touching test. */
   double sagittal_clearance = 0.01;
+  /** Step 12 **decision** (ours): besides the profile's planar outline, the check poses every
+   *  leg link's collision mesh (the model's, the verifier's geometry) with the 3D forward
+   *  kinematics, projects it onto the world x-z plane and requires the projection to stay
+   *  sagittal_clearance + sagittal_buffer away from the obstacle rectangle. The planar outline
+   *  alone is not conservative for the 3D robot: measured on the bundled HRP-2's default
+   *  50 x 150 mm plan, the thigh mesh is a 0.05-0.055 m stadium around the outline's hip-knee
+   *  segment, the ankle-roll link (a 0.035 m cylinder) and the foot plate's top corners and ankle
+   *  housing lie outside the foot triangle, and a leg rolled by beta about x (swing_foot_roll,
+   *  the waist above the stance foot) lowers the shank's lateral faces (half-width 0.055 m) by
+   *  0.055 sin(beta) below the outline; the left shank came within 1.74 mm of the box in 3D at
+   *  t = 7.16 s where the outline claimed >= 10 mm. The projection is a lower bound of the 3D
+   *  distance to a box that is wider than the robot (file doc of step_over_planner_meshes.cpp),
+   *  so a plan that passes is clear of the obstacle in 3D at its waypoints. false: the outline
+   *  only (the paper's test). */
+  bool sagittal_meshes = true;
+  /** Step 12 **decision** (ours): the mesh check's extra distance, m (0.5 mm): the waypoint check
+   *  must leave room for the motion between waypoints, which the verifier's continuous-time
+   *  certificate (distance > margin + motion bound) has to cover. */
+  double sagittal_buffer = 0.0005;
+  /** Step 12 **decision** (ours): a sagittal collision of the swing leg of Phase 1 (front) or
+   *  Phase 3 (rear) first raises that foot's delta_z and delta'_z by this much, m, and retries
+   *  the same step length; the step shrinks (and the raises reset) only when the raise reaches
+   *  swing_max_raise. Shrinking the step mainly moves the obstacle relative to the feet (eq. (3));
+   *  a swing shank sweeping the near top corner needs the foot higher. Every raise is logged.
+   *  0 switches it off. */
+  double swing_raise_step = 0.005;
+  double swing_max_raise = 0.02;  ///< m, see swing_raise_step
   /** Step 12 **decision**: add the knee-ankle segment to the shank outline (the profile's shank
    *  polygon ends above the ankle and would let an obstacle corner through the gap). */
   bool close_shank_gap = true;
@@ -213,6 +254,25 @@ struct StepOverOptions {
    *  next one: approach from the initial CoM to the rear sole, Phase 2 from the rear sole to the
    *  front sole, settle from the front sole to the middle of both soles (**decision**). */
   UpperBodyBalanceOptions balance;
+  /** Step 15 **decision** (ours): the resolved momentum control moves only the profile's
+   *  upper-body joints whose axis is the waist's y axis in the model's zero configuration (the
+   *  pitch joints: chest pitch, shoulder pitch, elbow, wrist pitch); roll and yaw joints keep the
+   *  standing posture. Measured on the bundled HRP-2's default 50 x 150 mm plan with all joints
+   *  free, the controller, chasing the sole centre, drove the right shoulder roll to its
+   *  adduction limit (+9 deg from -10 deg) and the chest yaw and pitch to their 30 deg deviation
+   *  bounds: the right hand and wrist touched the lifting right thigh (RARM_LINK5/6 vs RLEG_LINK2,
+   *  distance 0 from t = 1.65 s) and the right forearm and elbow the waist (RARM_LINK3/4 vs BODY,
+   *  distance 0 over t = 6.0-7.5 s). Pitch joints move the arms in planes parallel to the body's
+   *  sides, so they do not swing an arm across the torso or a thigh; the lateral CoM shift comes
+   *  from the waist. The planner checks the upper body's clearance at every waypoint
+   *  (self_clearance). false: every joint of the profile's list. */
+  bool balance_pitch_joints_only = true;
+  /** Step 15 **decision** (ours): every pair of links of which at least one is moved by the
+   *  upper-body joints (and that the profile does not exclude) must keep this distance at every
+   *  waypoint, measured as a lower bound (separating axis of the links' collision mesh vertex
+   *  hulls), m: the verifier's default self margin 5 mm plus 3 mm for the motion between
+   *  waypoints. A violation fails the attempt. 0 switches the check off. */
+  double self_clearance = 0.008;
   /** Step 15 **decision**: the upper-body joint trajectories from the resolved momentum control
    *  are smoothed by a moving average of this width, s, applied twice (a triangular window twice
    *  as wide; 0 switches it off). The controller's steps change speed abruptly when joints reach
@@ -269,9 +329,14 @@ struct StepOverSummary {
   int attempts = 0;                                    ///< log entries
   // Over the final plan's waypoints:
   double min_sagittal_clearance = 0;  ///< smallest leg-obstacle distance in x-z (unenlarged), m
-  double min_com_margin = 0;          ///< smallest CoM margin inside the support polygon, m
-  double min_knee_flexion = 0;        ///< smallest knee angle of either leg, rad
-  double max_joint_speed_ratio = 0;   ///< largest |qdot| / velocity limit over joints with one
+  /** smallest x-z distance of the projected leg collision meshes from the obstacle, m (inf when
+   *  sagittal_meshes is off) */
+  double min_mesh_clearance = 0;
+  double min_com_margin = 0;  ///< smallest CoM margin inside the support polygon, m
+  /** smallest lower bound of the upper-body self clearance (self_clearance), m (inf when off) */
+  double min_self_clearance = 0;
+  double min_knee_flexion = 0;       ///< smallest knee angle of either leg, rad
+  double max_joint_speed_ratio = 0;  ///< largest |qdot| / velocity limit over joints with one
 };
 
 /** The planner's answer: a plan, or why there is none. Infeasibility is a result, not an
@@ -302,8 +367,12 @@ struct StepOverCheckOptions {
   double sample_period = 0.001;      ///< s
   double sagittal_clearance = 0.01;  ///< m, as StepOverOptions::sagittal_clearance
   bool close_shank_gap = true;       ///< as StepOverOptions::close_shank_gap
-  double floor_tolerance = 1e-6;     ///< m
-  double balance_margin = 0.0;       ///< m
+  /** as StepOverOptions::sagittal_meshes: the projected collision meshes must also stay
+   *  sagittal_clearance away (no buffer here: this is the measurement), and the swing foot
+   *  mesh above the floor */
+  bool sagittal_meshes = true;
+  double floor_tolerance = 1e-6;  ///< m
+  double balance_margin = 0.0;    ///< m
 };
 
 /** One sample where a check failed. */
@@ -311,7 +380,8 @@ struct StepOverCheckFailure {
   double t = 0;       ///< s
   std::string check;  ///< "sagittal", "floor", "balance"
   std::string part;   ///< "right shank", ... or the support ("left")
-  double amount = 0;  ///< floor: depth below the floor; balance: margin (negative), m
+  double amount = 0;  ///< floor: depth below the floor; balance: margin (negative); sagittal: the
+                      ///< mesh distance (0 for the outline), m
 };
 
 /** Result of checkStepOverPlan(). */
@@ -320,6 +390,7 @@ struct StepOverChecks {
   std::vector<StepOverCheckFailure> failures;  ///< at most 100, in time order
   std::size_t failure_count = 0;               ///< all of them
   double min_sagittal_clearance = 0;  ///< smallest leg-obstacle distance in x-z, m (unenlarged)
+  double min_mesh_clearance = 0;      ///< the same for the projected leg meshes, m (inf when off)
   double min_com_margin = 0;          ///< smallest CoM margin in the support polygon, m
   double min_swing_height = 0;        ///< lowest point of a non-stance foot outline, m
   bool ok() const { return failure_count == 0; }

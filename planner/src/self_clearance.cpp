@@ -1,0 +1,127 @@
+// The step-over planner's upper-body self-clearance check (StepOverOptions::self_clearance): a
+// lower bound of the distance between two links from their collision mesh vertices.
+//
+// Every mesh lies in the convex hull of its vertices, so the distance between the two hulls is a
+// lower bound of the mesh distance; and for any unit direction u, min_a u.a - max_b u.b (a over
+// A's vertices, b over B's) is a lower bound of the hull distance (a separating-axis bound). The
+// direction is improved by Gilbert's iteration on the Minkowski difference (Frank-Wolfe with an
+// exact line search); whatever the iteration reaches, the bound stays a bound.
+#include "step_over_planner_internal.h"
+
+#include <clearstep/geometry/kinematics.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace clearstep::detail {
+
+namespace {
+
+/** Separating-axis lower bound between the posed vertex sets, refined until it reaches `enough`
+ *  or the gap to the upper bound is below `tolerance`. */
+double hullLowerBound(const std::vector<Eigen::Vector3d>& A, const std::vector<Eigen::Vector3d>& B,
+                      double enough, double tolerance) {
+  Eigen::Vector3d ca = Eigen::Vector3d::Zero(), cb = Eigen::Vector3d::Zero();
+  for (const auto& a : A) ca += a;
+  for (const auto& b : B) cb += b;
+  Eigen::Vector3d z = ca / static_cast<double>(A.size()) - cb / static_cast<double>(B.size());
+  double best = 0.0;
+  for (int it = 0; it < 200; ++it) {
+    const double nz = z.norm();
+    if (!(nz > 1e-12)) return best;
+    const Eigen::Vector3d u = z / nz;
+    double amin = std::numeric_limits<double>::infinity(), bmax = -amin;
+    const Eigen::Vector3d* as = nullptr;
+    const Eigen::Vector3d* bs = nullptr;
+    for (const auto& a : A) {
+      const double d = u.dot(a);
+      if (d < amin) amin = d, as = &a;
+    }
+    for (const auto& b : B) {
+      const double d = u.dot(b);
+      if (d > bmax) bmax = d, bs = &b;
+    }
+    best = std::max(best, amin - bmax);
+    if (best >= enough || nz - best <= tolerance) return best;
+    const Eigen::Vector3d s = *as - *bs;
+    const Eigen::Vector3d e = z - s;
+    const double e2 = e.squaredNorm();
+    if (!(e2 > 0)) return best;
+    z -= std::clamp(z.dot(e) / e2, 0.0, 1.0) * e;
+  }
+  return best;
+}
+
+}  // namespace
+
+SelfClearance makeSelfClearance(const RobotModel& model, const RobotProfile& profile,
+                                const std::vector<int>& moving_joints) {
+  SelfClearance out;
+  const std::size_t nl = model.links().size();
+  std::vector<std::vector<bool>> moved_by(moving_joints.size(), std::vector<bool>(nl, false));
+  std::vector<bool> moved(nl, false);
+  for (std::size_t j = 0; j < moving_joints.size(); ++j)
+    for (std::size_t l = 0; l < nl; ++l)
+      if (model.isAncestor(model.joints()[static_cast<std::size_t>(moving_joints[j])].child_link,
+                           static_cast<int>(l)))
+        moved_by[j][l] = moved[l] = true;
+  std::vector<int> body_of(nl, -1);
+  for (std::size_t l = 0; l < nl; ++l) {
+    const Link& link = model.links()[l];
+    if (link.collision.empty()) continue;
+    SelfClearance::Body b;
+    b.link = static_cast<int>(l);
+    for (const LinkGeometry& g : link.collision)
+      for (const Eigen::Vector3d& v : g.mesh->vertices) b.p_L.push_back(g.X_LG * v);
+    if (b.p_L.empty()) continue;
+    body_of[l] = static_cast<int>(out.bodies.size());
+    out.bodies.push_back(std::move(b));
+  }
+  for (std::size_t a = 0; a < nl; ++a) {
+    for (std::size_t b = a + 1; b < nl; ++b) {
+      if (body_of[a] < 0 || body_of[b] < 0 || !(moved[a] || moved[b])) continue;
+      // Links moved by exactly the same joints keep their relative pose: nothing to check.
+      bool same = true;
+      for (const auto& m : moved_by) same = same && m[a] == m[b];
+      if (same) continue;
+      if (isExcludedPair(profile, model.links()[a].name, model.links()[b].name)) continue;
+      out.pairs.push_back({body_of[a], body_of[b]});
+    }
+  }
+  return out;
+}
+
+double selfClearance(const RobotModel& model, const SelfClearance& sc,
+                     const std::vector<Eigen::Isometry3d>& X_WL, double enough, std::string* pair) {
+  std::vector<std::vector<Eigen::Vector3d>> posed(sc.bodies.size());
+  std::vector<Eigen::Vector3d> centre(sc.bodies.size());
+  std::vector<double> radius(sc.bodies.size());
+  for (std::size_t i = 0; i < sc.bodies.size(); ++i) {
+    const auto& b = sc.bodies[i];
+    const Eigen::Isometry3d& X = X_WL[static_cast<std::size_t>(b.link)];
+    posed[i].resize(b.p_L.size());
+    Eigen::AlignedBox3d box;
+    for (std::size_t k = 0; k < b.p_L.size(); ++k) box.extend(posed[i][k] = X * b.p_L[k]);
+    centre[i] = box.center();
+    double r = 0;
+    for (const auto& p : posed[i]) r = std::max(r, (p - centre[i]).norm());
+    radius[i] = r;
+  }
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& [a, b] : sc.pairs) {
+    const auto ia = static_cast<std::size_t>(a), ib = static_cast<std::size_t>(b);
+    const double spheres = (centre[ia] - centre[ib]).norm() - radius[ia] - radius[ib];
+    if (spheres >= enough) continue;  // a lower bound already large enough
+    const double d = hullLowerBound(posed[ia], posed[ib], enough, 1e-4);
+    if (d < best) {
+      best = d;
+      if (pair)
+        *pair = model.links()[static_cast<std::size_t>(sc.bodies[ia].link)].name + " / " +
+                model.links()[static_cast<std::size_t>(sc.bodies[ib].link)].name;
+    }
+  }
+  return best;
+}
+
+}  // namespace clearstep::detail

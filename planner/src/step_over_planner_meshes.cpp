@@ -1,0 +1,171 @@
+// The step-over planner's 3D-conservative sagittal check: the leg links' collision meshes, posed
+// by forward kinematics and projected onto the world x-z plane, against the obstacle rectangle.
+//
+// Why it is conservative: the obstacle is a box whose lateral extent covers the robot, so its
+// projection along y is the rectangle; the projection is 1-Lipschitz, so the x-z distance between
+// the projected mesh and the rectangle is at most the 3D distance between the mesh and the box.
+// The projection of a closed surface equals the projection of the solid it bounds (every line
+// along y through the solid meets its surface), so the minimum over the projected triangles is
+// the projected solid's distance.
+#include "step_over_planner_internal.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace clearstep::detail {
+
+namespace {
+
+double pointRectDistance(const Point2& p, const Rect2& r) {
+  const double dx = std::max({r.x_min - p.x(), 0.0, p.x() - r.x_max});
+  const double dz = std::max({r.z_min - p.y(), 0.0, p.y() - r.z_max});
+  return std::hypot(dx, dz);
+}
+
+double pointSegmentDistance(const Point2& p, const Point2& a, const Point2& b) {
+  const Point2 e = b - a;
+  const double len2 = e.squaredNorm();
+  const double u = len2 > 0 ? std::clamp((p - a).dot(e) / len2, 0.0, 1.0) : 0.0;
+  return (p - (a + u * e)).norm();
+}
+
+/** Distance of a segment that does not meet the rectangle from it. */
+double segmentRectDistance(const Point2& a, const Point2& b, const Rect2& r) {
+  double d = std::min(pointRectDistance(a, r), pointRectDistance(b, r));
+  for (const Point2& c : {Point2(r.x_min, r.z_min), Point2(r.x_max, r.z_min),
+                          Point2(r.x_max, r.z_max), Point2(r.x_min, r.z_max)})
+    d = std::min(d, pointSegmentDistance(c, a, b));
+  return d;
+}
+
+double cross(const Point2& a, const Point2& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+/** True when point p is in the closed triangle (either winding). */
+bool inTriangle(const Point2& p, const Point2& a, const Point2& b, const Point2& c) {
+  const double d1 = cross(b - a, p - a), d2 = cross(c - b, p - b), d3 = cross(a - c, p - c);
+  const bool neg = d1 < 0 || d2 < 0 || d3<0, pos = d1> 0 || d2 > 0 || d3 > 0;
+  return !(neg && pos);
+}
+
+/** Distance between the closed triangle and the closed rectangle, 0 when they meet. */
+double triangleRectDistance(const Point2& a, const Point2& b, const Point2& c, const Rect2& r) {
+  for (const Point2* p : {&a, &b, &c})
+    if (p->x() >= r.x_min && p->x() <= r.x_max && p->y() >= r.z_min && p->y() <= r.z_max)
+      return 0.0;
+  if (segmentIntersectsRect(a, b, r, Arithmetic::Exact) ||
+      segmentIntersectsRect(b, c, r, Arithmetic::Exact) ||
+      segmentIntersectsRect(c, a, r, Arithmetic::Exact) ||
+      inTriangle(Point2(r.x_min, r.z_min), a, b, c))
+    return 0.0;
+  return std::min(
+      {segmentRectDistance(a, b, r), segmentRectDistance(b, c, r), segmentRectDistance(c, a, r)});
+}
+
+/** Lower bound of the distance between the points' bounding box and the rectangle. */
+double boxRectDistance(double x0, double x1, double z0, double z1, const Rect2& r) {
+  const double dx = std::max({r.x_min - x1, 0.0, x0 - r.x_max});
+  const double dz = std::max({r.z_min - z1, 0.0, z0 - r.z_max});
+  return std::hypot(dx, dz);
+}
+
+}  // namespace
+
+std::vector<LegMesh> makeLegMeshes(const RobotModel& model, const LegData& leg) {
+  std::vector<LegMesh> out;
+  for (std::size_t i = 0; i < leg.path.size(); ++i) {
+    const int l = model.joints()[static_cast<std::size_t>(leg.path[i])].child_link;
+    const Link& link = model.links()[static_cast<std::size_t>(l)];
+    if (link.collision.empty()) continue;
+    LegMesh m;
+    m.link = l;
+    m.path_index = static_cast<int>(i);
+    m.part = l == leg.thigh_link   ? "thigh"
+             : l == leg.shank_link ? "shank"
+             : l == leg.foot_link  ? "foot"
+             : l == leg.ankle_link ? "ankle"
+                                   : link.name;
+    Eigen::AlignedBox3d box;
+    for (const LinkGeometry& g : link.collision) {
+      const auto base = static_cast<int>(m.p_L.size());
+      for (const Eigen::Vector3d& v : g.mesh->vertices) {
+        m.p_L.push_back(g.X_LG * v);
+        box.extend(m.p_L.back());
+      }
+      for (const auto& t : g.mesh->triangles)
+        m.triangles.push_back({base + t[0], base + t[1], base + t[2]});
+    }
+    if (m.triangles.empty()) continue;
+    for (int k = 0; k < 8; ++k)
+      m.box_L[static_cast<std::size_t>(k)] =
+          box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(k));
+    out.push_back(std::move(m));
+  }
+  return out;
+}
+
+void poseLegMeshes(const LegData& leg, const LegFrames& frames, std::vector<Eigen::Isometry3d>& X) {
+  X.resize(leg.meshes.size());
+  for (std::size_t i = 0; i < leg.meshes.size(); ++i)
+    X[i] = frames.X_WPath[static_cast<std::size_t>(leg.meshes[i].path_index)];
+}
+
+void poseLegMeshes(const LegData& leg, const std::vector<Eigen::Isometry3d>& X_WL,
+                   std::vector<Eigen::Isometry3d>& X) {
+  X.resize(leg.meshes.size());
+  for (std::size_t i = 0; i < leg.meshes.size(); ++i)
+    X[i] = X_WL[static_cast<std::size_t>(leg.meshes[i].link)];
+}
+
+double legMeshRectDistance(const LegData& leg, const std::vector<Eigen::Isometry3d>& X_WM,
+                           const Rect2& rect, double cutoff, std::string* part) {
+  double best = std::numeric_limits<double>::infinity();
+  std::vector<Point2> p;
+  for (std::size_t i = 0; i < leg.meshes.size(); ++i) {
+    const LegMesh& m = leg.meshes[i];
+    const Eigen::Isometry3d& X = X_WM[i];
+    const double limit = std::min(best, cutoff);
+    double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, z0 = x0, z1 = -x0;
+    for (const Eigen::Vector3d& c : m.box_L) {
+      const Eigen::Vector3d w = X * c;
+      x0 = std::min(x0, w.x());
+      x1 = std::max(x1, w.x());
+      z0 = std::min(z0, w.z());
+      z1 = std::max(z1, w.z());
+    }
+    if (boxRectDistance(x0, x1, z0, z1, rect) >= limit) continue;
+    p.resize(m.p_L.size());
+    for (std::size_t k = 0; k < m.p_L.size(); ++k) {
+      const Eigen::Vector3d w = X * m.p_L[k];
+      p[k] = Point2(w.x(), w.z());
+    }
+    double d_mesh = std::numeric_limits<double>::infinity();
+    for (const auto& t : m.triangles) {
+      const Point2 &a = p[static_cast<std::size_t>(t[0])], &b = p[static_cast<std::size_t>(t[1])],
+                   &c = p[static_cast<std::size_t>(t[2])];
+      const double bound =
+          boxRectDistance(std::min({a.x(), b.x(), c.x()}), std::max({a.x(), b.x(), c.x()}),
+                          std::min({a.y(), b.y(), c.y()}), std::max({a.y(), b.y(), c.y()}), rect);
+      if (bound >= std::min(d_mesh, limit)) continue;
+      d_mesh = std::min(d_mesh, triangleRectDistance(a, b, c, rect));
+      if (d_mesh == 0.0) break;
+    }
+    if (d_mesh < best) {
+      best = d_mesh;
+      if (part) *part = m.part;
+    }
+    if (best == 0.0) break;
+  }
+  return best;
+}
+
+double legMeshLowestZ(const LegData& leg, const std::vector<Eigen::Isometry3d>& X_WM) {
+  double low = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < leg.meshes.size(); ++i) {
+    if (leg.meshes[i].link != leg.foot_link) continue;
+    for (const Eigen::Vector3d& v : leg.meshes[i].p_L) low = std::min(low, (X_WM[i] * v).z());
+  }
+  return low;
+}
+
+}  // namespace clearstep::detail

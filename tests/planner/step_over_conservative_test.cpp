@@ -1,0 +1,160 @@
+// The planner's own checks against independent 3D oracles (brute-force triangle distances of the
+// model's collision meshes, geometry/mesh_distance.h): the projected-mesh sagittal check is a
+// lower bound of the 3D leg-obstacle distance, accepted plans keep the 3D clearance, and the
+// upper body keeps its arms clear of the body and the thighs.
+#include <clearstep/geometry/kinematics.h>
+#include <clearstep/geometry/mesh.h>
+#include <clearstep/geometry/mesh_distance.h>
+#include <clearstep/planner/step_over_planner.h>
+
+#include "../../planner/src/step_over_planner_internal.h"
+#include "step_over_hrp2.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace clearstep {
+namespace {
+
+const test::Hrp2Planning& hrp2() {
+  static const auto* r = new test::Hrp2Planning(CLEARSTEP_MESHES_DIR);
+  return *r;
+}
+
+/** A box the planner plans with its default (mesh-checked) options. */
+const PlanResult& box130() {
+  static const auto* r = new PlanResult(
+      planStepOver(Obstacle{0.05, 0.13, 1.0}, hrp2().model, hrp2().profile, hrp2().lookup));
+  return *r;
+}
+
+std::vector<double> sampleTimes(const Plan& plan, double period) {
+  std::vector<double> t;
+  for (double s = plan.startTime(); s <= plan.endTime() + 1e-12; s += period) t.push_back(s);
+  return t;
+}
+
+std::vector<Eigen::Isometry3d> poses(const Plan& plan, double t) {
+  const RobotModel& model = hrp2().model;
+  const PlanState s = plan.state(t);
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(model.nq());
+  const auto& names = plan.jointNames();
+  for (std::size_t k = 0; k < names.size(); ++k)
+    q[model.qIndex(names[k])] = s.q[static_cast<Eigen::Index>(k)];
+  return forwardKinematics(model, s.X_WB, q);
+}
+
+double linkDistance(int a, const std::vector<Eigen::Isometry3d>& X, const TriangleMesh& other,
+                    const Eigen::Isometry3d& X_other) {
+  double d = std::numeric_limits<double>::infinity();
+  for (const LinkGeometry& g : hrp2().model.links()[static_cast<std::size_t>(a)].collision)
+    d = std::min(
+        d, meshDistance(*g.mesh, X[static_cast<std::size_t>(a)] * g.X_LG, other, X_other).distance);
+  return d;
+}
+
+TEST(StepOverConservative, ProjectedMeshCheckBoundsThe3DDistanceAndAcceptedPlansKeepIt) {
+  const PlanResult& r = box130();
+  ASSERT_TRUE(r.feasible) << r.reason;
+  const Plan& plan = *r.plan;
+  const Obstacle& o = *plan.obstacle;
+  const TriangleMesh box = makeBox(Eigen::Vector3d(o.depth, o.width, o.height));
+  Eigen::Isometry3d X_box = Eigen::Isometry3d::Identity();
+  X_box.translation() = Eigen::Vector3d(*plan.obstacle_x + 0.5 * o.depth, 0.0, 0.5 * o.height);
+  const Rect2 rect = detail::obstacleRect(*plan.obstacle_x, o.depth, o.height);
+  const detail::RobotData robot = detail::makeRobotData(hrp2().model, hrp2().profile);
+  const double clearance = StepOverOptions{}.sagittal_clearance;
+  double min3d = std::numeric_limits<double>::infinity();
+  int near = 0;
+  for (double t : sampleTimes(plan, 0.02)) {
+    const auto X = poses(plan, t);
+    for (const detail::LegData* leg : {&robot.right, &robot.left}) {
+      std::vector<Eigen::Isometry3d> X_WM;
+      detail::poseLegMeshes(*leg, X, X_WM);
+      for (std::size_t i = 0; i < leg->meshes.size(); ++i) {
+        // One mesh at a time: its projected distance against its brute-force 3D distance.
+        detail::LegData one = *leg;
+        one.meshes = {leg->meshes[i]};
+        const std::vector<Eigen::Isometry3d> X_one = {X_WM[i]};
+        const double d2 =
+            detail::legMeshRectDistance(one, X_one, rect, std::numeric_limits<double>::infinity());
+        if (d2 > 0.05) continue;  // far: the brute force is slow and tells nothing
+        const double d3 = linkDistance(leg->meshes[i].link, X, box, X_box);
+        ++near;
+        EXPECT_GE(d3, d2 - 1e-7) << "t = " << t << " " << leg->name << " " << leg->meshes[i].part;
+        min3d = std::min(min3d, d3);
+      }
+    }
+  }
+  EXPECT_GT(near, 50) << "the legs came near the obstacle at some samples";
+  // The plan was accepted: in 3D every leg mesh keeps the clearance at the samples.
+  EXPECT_GE(min3d, clearance - 1e-7);
+  EXPECT_GE(r.summary.min_mesh_clearance, clearance);
+  // The 1 ms re-check of the finished plan agrees (meshes included).
+  const StepOverChecks c = checkStepOverPlan(plan, hrp2().model, hrp2().profile);
+  EXPECT_TRUE(c.ok()) << c.failure_count << " failing samples, first "
+                      << (c.failures.empty() ? "" : c.failures[0].part);
+  EXPECT_GE(c.min_mesh_clearance, clearance - 1e-6);
+}
+
+TEST(StepOverConservative, OutlineOnlyPlanIsCaughtByTheMeshRecheck) {
+  // Metamorphic: the outline-only planner (the paper's test, with the waist above the stance
+  // sole as before) accepts the 50 x 150 mm box with a rolled rear shank whose mesh comes closer
+  // than the clearance (1.74 mm in 3D at t = 7.16 s); the mesh re-check must say so.
+  StepOverOptions o;
+  o.sagittal_meshes = false;
+  o.single_support_com_margin = 0.0;
+  const PlanResult r =
+      planStepOver(Obstacle{0.05, 0.15, 1.0}, hrp2().model, hrp2().profile, hrp2().lookup, o);
+  if (!r.feasible) GTEST_SKIP() << "outline-only planning is infeasible here: " << r.reason;
+  StepOverCheckOptions c;
+  c.sample_period = 0.01;
+  c.sagittal_meshes = false;
+  const StepOverChecks outline = checkStepOverPlan(*r.plan, hrp2().model, hrp2().profile, c);
+  c.sagittal_meshes = true;
+  const StepOverChecks meshes = checkStepOverPlan(*r.plan, hrp2().model, hrp2().profile, c);
+  EXPECT_TRUE(outline.ok());
+  EXPECT_LT(meshes.min_mesh_clearance, o.sagittal_clearance);
+  EXPECT_FALSE(meshes.ok());
+}
+
+TEST(StepOverConservative, UpperBodyKeepsTheArmsClearOfBodyAndThighs) {
+  const PlanResult& r = box130();
+  ASSERT_TRUE(r.feasible) << r.reason;
+  const RobotModel& model = hrp2().model;
+  const double self_margin = 0.005;  // the verifier's default
+  std::vector<std::pair<int, int>> pairs;
+  for (const char* side : {"RARM_LINK", "LARM_LINK"})
+    for (int i = 2; i <= 6; ++i)
+      for (const char* other : {"BODY", "RLEG_LINK2", "LLEG_LINK2", "CHEST_LINK0"})
+        pairs.push_back({model.linkIndex(side + std::to_string(i)), model.linkIndex(other)});
+  // The planner's lower bound, with its pairs, must not exceed the brute-force distance.
+  std::vector<int> joints;
+  for (const std::string& j : hrp2().profile.upper_body_joints)
+    joints.push_back(model.jointIndex(j));
+  const detail::SelfClearance sc = detail::makeSelfClearance(model, hrp2().profile, joints);
+  double min_pair = std::numeric_limits<double>::infinity();
+  for (double t : sampleTimes(*r.plan, 0.1)) {
+    const auto X = poses(*r.plan, t);
+    double brute_min = std::numeric_limits<double>::infinity();
+    for (const auto& [a, b] : pairs) {
+      const LinkGeometry& gb = model.links()[static_cast<std::size_t>(b)].collision.at(0);
+      const double d = linkDistance(a, X, *gb.mesh, X[static_cast<std::size_t>(b)] * gb.X_LG);
+      EXPECT_GE(d, self_margin) << "t = " << t << " " << model.links()[a].name << " / "
+                                << model.links()[b].name;
+      brute_min = std::min(brute_min, d);
+    }
+    min_pair = std::min(min_pair, brute_min);
+    const double bound = detail::selfClearance(model, sc, X, 1.0);
+    EXPECT_LE(bound, brute_min + 1e-7) << "t = " << t;
+  }
+  EXPECT_GE(r.summary.min_self_clearance, StepOverOptions{}.self_clearance);
+  std::cout << "[ arms ] smallest arm-body/thigh distance " << min_pair * 1000 << " mm\n";
+}
+
+}  // namespace
+}  // namespace clearstep

@@ -1,0 +1,58 @@
+// End to end: plans made by the step-over planner with its default options are certified by
+// verify() with its default margins (the planner's checks are conservative for the 3D robot).
+#include <clearstep/planner/step_over_planner.h>
+#include <clearstep/verify/verify.h>
+
+#include "../planner/step_over_hrp2.h"
+
+#include <gtest/gtest.h>
+
+#include <iostream>
+
+namespace clearstep {
+namespace {
+
+const test::Hrp2Planning& hrp2() {
+  static const auto* r = new test::Hrp2Planning(CLEARSTEP_MESHES_DIR);
+  return *r;
+}
+
+VerificationReport verifyPlanned(const Plan& plan) {
+  Scene scene;
+  scene.obstacles.push_back(obstacleBox(*plan.obstacle, *plan.obstacle_x));
+  VerifyOptions o;  // default margins: obstacle 10 mm, self 5 mm
+  // The sampled checks (limits, balance, stance, sagittal table) at 10 ms instead of 1 ms to
+  // keep the test short; the certified collision check is continuous-time either way.
+  o.sample_period_s = 0.01;
+  return verify(plan, hrp2().model, hrp2().profile, scene, o);
+}
+
+void expectCertified(const Obstacle& box) {
+  const PlanResult r = planStepOver(box, hrp2().model, hrp2().profile, hrp2().lookup);
+  if (!r.feasible) GTEST_SKIP() << "the planner rejects this box: " << r.reason;
+  const VerificationReport v = verifyPlanned(*r.plan);
+  EXPECT_EQ(v.verdict, Verdict::CertifiedSafe) << v.summary;
+  EXPECT_DOUBLE_EQ(v.certified_fraction, 1.0);
+  for (const PairResult& p : v.pairs) EXPECT_GE(p.min_distance, p.margin) << p.a << " / " << p.b;
+}
+
+TEST(VerifyPlanned, Box50x130PlannedWithDefaultsIsCertifiedSafe) {
+  const PlanResult r =
+      planStepOver(Obstacle{0.05, 0.13, 1.0}, hrp2().model, hrp2().profile, hrp2().lookup);
+  ASSERT_TRUE(r.feasible) << r.reason;
+  const VerificationReport v = verifyPlanned(*r.plan);
+  EXPECT_EQ(v.verdict, Verdict::CertifiedSafe) << v.summary;
+  EXPECT_TRUE(v.violations.empty());
+  for (const PairResult& p : v.pairs) EXPECT_GE(p.min_distance, p.margin) << p.a << " / " << p.b;
+}
+
+// The contract for the paper's boxes: whatever the planner accepts, verify() certifies.
+TEST(VerifyPlanned, AcceptedBox50x150IsCertifiedSafe) {
+  expectCertified(Obstacle{0.05, 0.15, 1.0});
+}
+TEST(VerifyPlanned, AcceptedBox50x200IsCertifiedSafe) {
+  expectCertified(Obstacle{0.05, 0.20, 1.0});
+}
+
+}  // namespace
+}  // namespace clearstep
