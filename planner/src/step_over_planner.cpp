@@ -465,7 +465,9 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
              (o.sagittal_meshes ? " (outline), " + mm(S.min_mesh_clearance) + " (meshes)" : "") +
              ", min CoM margin " + mm(S.min_com_margin) +
              (o.self_clearance > 0
-                  ? ", min upper-body self clearance (lower bound) " + mm(S.min_self_clearance)
+                  ? ", min upper-body self clearance (lower bound) " +
+                        std::string(S.min_self_clearance >= o.self_clearance ? ">= " : "") +
+                        mm(std::min(S.min_self_clearance, o.self_clearance))
                   : "") +
              ", min knee " + deg(S.min_knee_flexion) + ", alpha2 " +
              deg(front.foot.control_points[1].alpha) + ", alpha3 " +

@@ -333,7 +333,9 @@ struct StepOverSummary {
    *  sagittal_meshes is off) */
   double min_mesh_clearance = 0;
   double min_com_margin = 0;  ///< smallest CoM margin inside the support polygon, m
-  /** smallest lower bound of the upper-body self clearance (self_clearance), m (inf when off) */
+  /** smallest lower bound of the upper-body self clearance (self_clearance), m (inf when off);
+   *  the bounds are refined only up to self_clearance, so a value >= self_clearance means "at
+   *  least this" */
   double min_self_clearance = 0;
   double min_knee_flexion = 0;       ///< smallest knee angle of either leg, rad
   double max_joint_speed_ratio = 0;  ///< largest |qdot| / velocity limit over joints with one
