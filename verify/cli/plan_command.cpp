@@ -76,6 +76,8 @@ StepOverOptions plannerOptions(const PlannerArgs& a) {
   o.phase3_start_from_table = a.phase3_start == "table";
   o.swing_foot_roll = !a.no_foot_roll;
   o.close_shank_gap = !a.no_shank_gap;
+  o.sagittal_meshes = !a.no_sagittal_meshes;
+  o.balance_pitch_joints_only = !a.all_balance_joints;
   o.sole_angle_tolerance = a.sole_tolerance_deg * kDeg;
   o.ankle_limit_margin = a.ankle_margin_deg * kDeg;
   o.max_sole_angle = a.max_sole_deg * kDeg;
@@ -228,6 +230,21 @@ void addPlannerOptions(CLI::App& cmd, PlannerArgs& a, bool with_obstacle) {
   cmd.add_option("--clearance", o.sagittal_clearance,
                  "Step 12: sagittal leg-obstacle clearance, m (0: touching test)")
       ->capture_default_str();
+  cmd.add_option("--sagittal-buffer", o.sagittal_buffer,
+                 "Step 12: extra distance the projected leg meshes keep beyond --clearance, m")
+      ->capture_default_str();
+  cmd.add_option("--self-clearance", o.self_clearance,
+                 "Step 15: upper-body self clearance (lower bound) at every waypoint, m (0: off)")
+      ->capture_default_str();
+  cmd.add_option("--single-support-com-margin", o.single_support_com_margin,
+                 "Step 10: the waist y in single support puts the CoM this far inside the stance "
+                 "sole's edge on the swing side, m (0: the waist above the sole centre)")
+      ->capture_default_str();
+  cmd.add_flag("--no-sagittal-meshes", a.no_sagittal_meshes,
+               "Step 12: check the profile's planar outline only, not the projected leg meshes");
+  cmd.add_flag("--all-balance-joints", a.all_balance_joints,
+               "Step 15: let the balance control move every upper-body joint, not only the pitch "
+               "joints");
   cmd.add_flag("--no-shank-gap", a.no_shank_gap,
                "Step 12: do not close the shank outline with the knee-ankle segment");
   cmd.add_option("--floor-tolerance", o.floor_tolerance,

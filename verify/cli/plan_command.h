@@ -28,6 +28,8 @@ struct PlannerArgs {
   std::string phase3_start = "table";
   bool no_foot_roll = false;
   bool no_shank_gap = false;
+  bool no_sagittal_meshes = false;
+  bool all_balance_joints = false;
   // Angles on the command line in degrees.
   double sole_tolerance_deg = 0, ankle_margin_deg = 0, max_sole_deg = 0, min_knee_deg = 0,
          limit_margin_deg = 0, max_deviation_deg = 0;
