@@ -87,7 +87,11 @@ TEST(VerifyHrp4c, StandingAndArmSwingAgainstTheSameBox) {
                                                         standingConfiguration(hrp4c().profile, m)};
                              }),
       m, hrp4c().profile, box);
-  EXPECT_EQ(still.verdict, Verdict::CertifiedSafe) << still.summary;
+  EXPECT_EQ(still.verdict, Verdict::CertifiedSafe)
+      << still.summary
+      << (still.first_violation ? " first: " + still.first_violation->a + " / " +
+                                      still.first_violation->b + " " + still.first_violation->detail
+                                : std::string());
   EXPECT_DOUBLE_EQ(still.certified_fraction, 1.0);
   EXPECT_GT(still.pairs.size(), 100u);  // whole body: obstacle, floor and self pairs
 

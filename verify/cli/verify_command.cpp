@@ -75,12 +75,13 @@ void printVerifySummary(const VerificationReport& r, const Plan& plan, double se
   std::sort(closest.begin(), closest.end(), [](const PairResult* a, const PairResult* b) {
     return a->min_distance - a->margin < b->min_distance - b->margin;
   });
-  out << "closest pairs (min distance at a queried instant, margin):\n";
+  out << "closest pairs (min distance at a queried instant; '>=' a certified lower bound where "
+         "bounds alone certified the pair):\n";
   for (std::size_t i = 0; i < std::min<std::size_t>(8, closest.size()); ++i) {
     const PairResult& p = *closest[i];
     out << "  " << std::left << std::setw(15) << toString(p.kind) << std::setw(34)
-        << (p.a + " / " + p.b) << std::right << std::setprecision(2) << std::setw(9)
-        << p.min_distance * 1000 << " mm at t = " << std::setprecision(3) << p.t_min
+        << (p.a + " / " + p.b) << std::right << (p.queries == 0 ? ">=" : "  ")
+        << std::setprecision(2) << std::setw(7) << p.min_distance * 1000 << " mm at t = " << std::setprecision(3) << p.t_min
         << " s  (margin " << std::setprecision(1) << p.margin * 1000 << " mm, certified "
         << std::setprecision(4) << p.certified_fraction << ")\n";
   }

@@ -71,6 +71,8 @@ RepairResult repair(const Obstacle& obstacle, const RobotModel& model, const Rob
   options.validate();
   RepairResult result;
   StepOverOptions planner = options.planner;
+  std::optional<RepairAttempt> last;  // the last attempt that produced a plan
+  bool last_change_was_step = false, tried_other = false;
   for (int index = 1;; ++index) {
     if (index > options.max_attempts) {
       result.reason = "gave up after " + std::to_string(options.max_attempts) +
@@ -92,6 +94,32 @@ RepairResult repair(const Obstacle& obstacle, const RobotModel& model, const Rob
     if (!planned.feasible) {
       a.planner_reason = planned.reason;
       a.step_length = a.waist_height = kNaN;
+      // The preferred change left no plan: try the other one from the last plan, once.
+      if (last && !tried_other) {
+        tried_other = true;
+        if (last_change_was_step) {
+          const double z = last->waist_height - options.waist_lowering_m;
+          if (z >= planner.min_waist_height) {
+            planner.initial_step_length = last->step_length;
+            planner.initial_waist_height = z;
+            last_change_was_step = false;
+            finish("waist height -= " + mm(options.waist_lowering_m) + " (to " + mm(z) +
+                       ") from attempt " + std::to_string(last->index) +
+                       ", since the shorter step has no plan",
+                   "");
+            continue;
+          }
+        } else {
+          planner.initial_step_length = last->step_length - options.step_reduction_m;
+          planner.initial_waist_height = last->waist_height;
+          last_change_was_step = true;
+          finish("step length -= " + mm(options.step_reduction_m) + " (to " +
+                     mm(planner.initial_step_length) + ") from attempt " +
+                     std::to_string(last->index) + ", since the lower waist has no plan",
+                 "");
+          continue;
+        }
+      }
       finish("none: the planner found no plan",
              "no change left: the planner found no plan (" + planned.reason + ")");
       return result;
@@ -120,9 +148,12 @@ RepairResult repair(const Obstacle& obstacle, const RobotModel& model, const Rob
              "no change left: the plan records no step length or waist height");
       return result;
     }
+    last = a;
+    tried_other = false;
     const bool shrink_step = !problem || problem->kind == CheckKind::Obstacle ||
                              problem->kind == CheckKind::Sagittal ||
                              (a.verdict == Verdict::Unknown && result.report->violations.empty());
+    last_change_was_step = shrink_step;
     if (shrink_step) {
       planner.initial_step_length = a.step_length - options.step_reduction_m;
       planner.initial_waist_height = a.waist_height;

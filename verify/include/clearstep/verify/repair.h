@@ -18,9 +18,12 @@
  * its answer to a leg that cannot reach (step 11); a lower waist also bends the knees away from
  * their limits and lowers the CoM. The next attempt starts the planner from the changed value
  * (StepOverOptions::initial_step_length / initial_waist_height); the planner may shrink or lower
- * further on its own checks. No change is left when the planner reports the obstacle infeasible
- * (the step has shrunk below its minimum, or the waist below its lowest height), when the waist
- * would drop below StepOverOptions::min_waist_height, or after max_attempts plans.
+ * further on its own checks. When the chosen change leaves the planner without a plan, the other
+ * change is tried once from the last plan (a shorter step cannot help a stance shank that meets
+ * the obstacle: eq. (3) moves the obstacle towards it). No change is left when the planner reports
+ * the obstacle infeasible (the step has shrunk below its minimum, or the waist below its lowest
+ * height), when the waist would drop below StepOverOptions::min_waist_height, or after max_attempts
+ * plans.
  */
 #include <clearstep/geometry/profile.h>
 #include <clearstep/geometry/robot_model.h>
