@@ -256,10 +256,12 @@ void addSweepCommands(CLI::App& app, int* exit_code) {
         const GateFinding& f = findings[i];
         failing += f.fails;
         changed += !f.message.empty();
-        std::cout << (f.fails             ? "FAIL "
-                      : f.message.empty() ? "ok   "
-                                          : "note ")
-                  << std::left << std::setw(28) << r.name << std::setw(15) << toString(r.outcome);
+        const char* label = f.message.empty() ? "ok   "
+                            : a->update       ? "new  "
+                            : f.fails         ? "FAIL "
+                                              : "note ";
+        std::cout << label << std::left << std::setw(28) << r.name << std::setw(15)
+                  << toString(r.outcome);
         if (std::isfinite(r.min_clearance))
           std::cout << std::right << std::fixed << std::setprecision(2) << std::setw(8)
                     << r.min_clearance * 1000 << " mm";
