@@ -147,6 +147,10 @@ std::string legHitsObstacle(const PosedLeg& leg, const Rect2& rect, double clear
 
 /** Euclidean distance between the posed leg and the rectangle in x-z (0 when they meet), m. */
 double legRectDistance(const PosedLeg& leg, const Rect2& rect, bool close_shank_gap);
+double pointRectDistance(const Point2& p, const Rect2& r);  ///< Euclidean, 0 inside
+double pointSegmentDistance(const Point2& p, const Point2& a, const Point2& b);
+/** Distance of a closed segment from the rectangle, assuming they are disjoint. */
+double segmentRectDistance(const Point2& a, const Point2& b, const Rect2& r);
 
 /** The leg's LegMesh list (model collision geometry of every link on leg.path). */
 std::vector<LegMesh> makeLegMeshes(const RobotModel& model, const LegData& leg);

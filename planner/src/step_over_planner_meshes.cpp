@@ -17,28 +17,6 @@ namespace clearstep::detail {
 
 namespace {
 
-double pointRectDistance(const Point2& p, const Rect2& r) {
-  const double dx = std::max({r.x_min - p.x(), 0.0, p.x() - r.x_max});
-  const double dz = std::max({r.z_min - p.y(), 0.0, p.y() - r.z_max});
-  return std::hypot(dx, dz);
-}
-
-double pointSegmentDistance(const Point2& p, const Point2& a, const Point2& b) {
-  const Point2 e = b - a;
-  const double len2 = e.squaredNorm();
-  const double u = len2 > 0 ? std::clamp((p - a).dot(e) / len2, 0.0, 1.0) : 0.0;
-  return (p - (a + u * e)).norm();
-}
-
-/** Distance of a segment that does not meet the rectangle from it. */
-double segmentRectDistance(const Point2& a, const Point2& b, const Rect2& r) {
-  double d = std::min(pointRectDistance(a, r), pointRectDistance(b, r));
-  for (const Point2& c : {Point2(r.x_min, r.z_min), Point2(r.x_max, r.z_min),
-                          Point2(r.x_max, r.z_max), Point2(r.x_min, r.z_max)})
-    d = std::min(d, pointSegmentDistance(c, a, b));
-  return d;
-}
-
 double cross(const Point2& a, const Point2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
 /** True when point p is in the closed triangle (either winding). */

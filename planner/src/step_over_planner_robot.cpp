@@ -82,6 +82,42 @@ Eigen::Isometry3d jointMotion(const Joint& j, double q) {
   return M;
 }
 
+template <class Points>
+Rect2 boundsOf(const Points& pts) {
+  Rect2 b{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+          -std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+  for (const Point2& p : pts) {
+    b.x_min = std::min(b.x_min, p.x());
+    b.x_max = std::max(b.x_max, p.x());
+    b.z_min = std::min(b.z_min, p.y());
+    b.z_max = std::max(b.z_max, p.y());
+  }
+  return b;
+}
+
+template <class Points>
+bool boxesDisjoint(const Points& pts, const Rect2& r) {
+  const Rect2 b = boundsOf(pts);
+  return b.x_max < r.x_min || b.x_min > r.x_max || b.z_max < r.z_min || b.z_min > r.z_max;
+}
+
+template <class Points>
+double outlineRectDistance(const Points& pts, const Rect2& r, bool closed) {
+  const std::size_t n = pts.size();
+  double d = std::numeric_limits<double>::infinity();
+  if (n == 1) return pointRectDistance(pts[0], r);
+  const std::size_t edges = closed ? n : n - 1;
+  for (std::size_t i = 0; i < edges; ++i)
+    d = std::min(d, segmentRectDistance(pts[i], pts[(i + 1) % n], r));
+  return d;
+}
+
+double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
+
+}  // namespace
+
 double pointRectDistance(const Point2& p, const Rect2& r) {
   const double dx = std::max({r.x_min - p.x(), 0.0, p.x() - r.x_max});
   const double dz = std::max({r.z_min - p.y(), 0.0, p.y() - r.z_max});
@@ -103,35 +139,6 @@ double segmentRectDistance(const Point2& a, const Point2& b, const Rect2& r) {
     d = std::min(d, pointSegmentDistance(c, a, b));
   return d;
 }
-
-template <class Points>
-bool boxesDisjoint(const Points& pts, const Rect2& r) {
-  double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, z0 = x0, z1 = -x0;
-  for (const Point2& p : pts) {
-    x0 = std::min(x0, p.x());
-    x1 = std::max(x1, p.x());
-    z0 = std::min(z0, p.y());
-    z1 = std::max(z1, p.y());
-  }
-  return x1 < r.x_min || x0 > r.x_max || z1 < r.z_min || z0 > r.z_max;
-}
-
-template <class Points>
-double outlineRectDistance(const Points& pts, const Rect2& r, bool closed) {
-  const std::size_t n = pts.size();
-  double d = std::numeric_limits<double>::infinity();
-  if (n == 1) return pointRectDistance(pts[0], r);
-  const std::size_t edges = closed ? n : n - 1;
-  for (std::size_t i = 0; i < edges; ++i)
-    d = std::min(d, segmentRectDistance(pts[i], pts[(i + 1) % n], r));
-  return d;
-}
-
-double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  return a.x() * b.y() - a.y() * b.x();
-}
-
-}  // namespace
 
 RobotData makeRobotData(const RobotModel& model, const RobotProfile& profile) {
   RobotData r;
@@ -271,13 +278,8 @@ bool polygonHits(const Points& pts, const Rect2& r) {
   for (std::size_t i = 0; i < n; ++i)
     if (segmentHits(pts[i], pts[(i + 1) % n], r)) return true;
   const Point2 corner(r.x_min, r.z_min);
-  double x0 = pts[0].x(), x1 = x0, z0 = pts[0].y(), z1 = z0;
-  for (const Point2& p : pts) {
-    x0 = std::min(x0, p.x());
-    x1 = std::max(x1, p.x());
-    z0 = std::min(z0, p.y());
-    z1 = std::max(z1, p.y());
-  }
+  const Rect2 bounds = boundsOf(pts);
+  const double x0 = bounds.x_min, x1 = bounds.x_max, z0 = bounds.z_min, z1 = bounds.z_max;
   if (corner.x() < x0 || corner.x() > x1 || corner.y() < z0 || corner.y() > z1) return false;
   const std::vector<Point2> poly(pts.begin(), pts.end());
   return pointInPolygon(corner, poly, Arithmetic::Exact);
@@ -347,13 +349,8 @@ namespace {
  *  the points' outline from it. */
 template <class Points>
 double boxDistance(const Points& pts, const Rect2& r) {
-  double x0 = pts[0].x(), x1 = x0, z0 = pts[0].y(), z1 = z0;
-  for (const Point2& p : pts) {
-    x0 = std::min(x0, p.x());
-    x1 = std::max(x1, p.x());
-    z0 = std::min(z0, p.y());
-    z1 = std::max(z1, p.y());
-  }
+  const Rect2 bounds = boundsOf(pts);
+  const double x0 = bounds.x_min, x1 = bounds.x_max, z0 = bounds.z_min, z1 = bounds.z_max;
   const double dx = std::max({r.x_min - x1, 0.0, x0 - r.x_max});
   const double dz = std::max({r.z_min - z1, 0.0, z0 - r.z_max});
   return std::hypot(dx, dz);

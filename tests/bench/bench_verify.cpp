@@ -110,18 +110,7 @@ TriangleMesh padded(const TriangleMesh& m, double padding) {
   return out;
 }
 
-std::shared_ptr<detail::BvhModel> bvhOf(const TriangleMesh& mesh) {
-  auto bvh = std::make_shared<detail::BvhModel>();
-  std::vector<fcl::Vector3d> v(mesh.vertices.begin(), mesh.vertices.end());
-  std::vector<fcl::Triangle> t;
-  for (const auto& tri : mesh.triangles)
-    t.emplace_back(static_cast<std::size_t>(tri[0]), static_cast<std::size_t>(tri[1]),
-                   static_cast<std::size_t>(tri[2]));
-  bvh->beginModel(static_cast<int>(t.size()), static_cast<int>(v.size()));
-  bvh->addSubModel(v, t);
-  bvh->endModel();
-  return bvh;
-}
+std::shared_ptr<detail::BvhModel> bvhOf(const TriangleMesh& mesh) { return detail::makeBvh(mesh); }
 
 /** Padded geometry of the discrete check: links padded by half the self margin, obstacles
  *  grown by the obstacle margin less that half, so that a pair collides when closer than its

@@ -209,7 +209,7 @@ TEST(StepOverPlanner, Box50x150ForwardKinematicsReproducesThePlannedFrames) {
 TEST(StepOverPlanner, Box50x150PassesItsOwnChecksAtEveryMillisecond) {
   const PlanResult& r = box150();
   ASSERT_TRUE(r.feasible) << describe(r);
-  StepOverCheckOptions o;  // 1 ms, the planner's default clearance, balance margin 0
+  StepOverCheckOptions o;     // 1 ms, the planner's default clearance, balance margin 0
   o.sagittal_meshes = false;  // the check the paper's method plans with (paperOptions())
   const StepOverChecks c = checkStepOverPlan(*r.plan, hrp2().model, hrp2().profile, o);
   EXPECT_GE(c.samples, 11000u);

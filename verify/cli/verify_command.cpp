@@ -81,9 +81,10 @@ void printVerifySummary(const VerificationReport& r, const Plan& plan, double se
     const PairResult& p = *closest[i];
     out << "  " << std::left << std::setw(15) << toString(p.kind) << std::setw(34)
         << (p.a + " / " + p.b) << std::right << (p.queries == 0 ? ">=" : "  ")
-        << std::setprecision(2) << std::setw(7) << p.min_distance * 1000 << " mm at t = " << std::setprecision(3) << p.t_min
-        << " s  (margin " << std::setprecision(1) << p.margin * 1000 << " mm, certified "
-        << std::setprecision(4) << p.certified_fraction << ")\n";
+        << std::setprecision(2) << std::setw(7) << p.min_distance * 1000
+        << " mm at t = " << std::setprecision(3) << p.t_min << " s  (margin "
+        << std::setprecision(1) << p.margin * 1000 << " mm, certified " << std::setprecision(4)
+        << p.certified_fraction << ")\n";
   }
   out << "exact tie-break: " << r.exact.queries << " queries, " << r.exact.disagreements
       << " FCL/CGAL disagreements\n";

@@ -63,8 +63,6 @@ TriangleMesh convexHull(const std::vector<Eigen::Vector3d>& points) {
   return hull;
 }
 
-namespace {
-
 std::shared_ptr<BvhModel> makeBvh(const TriangleMesh& mesh) {
   auto bvh = std::make_shared<BvhModel>();
   std::vector<fcl::Vector3d> v(mesh.vertices.begin(), mesh.vertices.end());
@@ -78,6 +76,8 @@ std::shared_ptr<BvhModel> makeBvh(const TriangleMesh& mesh) {
   bvh->endModel();
   return bvh;
 }
+
+namespace {
 
 BodyGeometry makeBody(std::string name, int link, TriangleMesh mesh) {
   BodyGeometry b;

@@ -18,6 +18,9 @@ namespace clearstep::detail {
 
 using BvhModel = fcl::BVHModel<fcl::OBBRSSd>;
 
+/** The FCL BVH (OBBRSS) of a mesh, in the mesh frame. */
+std::shared_ptr<BvhModel> makeBvh(const TriangleMesh& mesh);
+
 /** The collision geometry of one body (a link in its link frame, or an obstacle in W). */
 struct BodyGeometry {
   std::string name;
