@@ -72,7 +72,9 @@ void printVerifySummary(const VerificationReport& r, const Plan& plan, double se
   if (!r.undecided.empty()) printViolation(out, "undecided", r.undecided.front());
   std::vector<const PairResult*> closest;
   for (const PairResult& p : r.pairs) closest.push_back(&p);
+  // Measured pairs first (closest first), then those certified by bounds alone.
   std::sort(closest.begin(), closest.end(), [](const PairResult* a, const PairResult* b) {
+    if ((a->queries == 0) != (b->queries == 0)) return a->queries != 0;
     return a->min_distance - a->margin < b->min_distance - b->margin;
   });
   out << "closest pairs (min distance at a queried instant; '>=' a certified lower bound where "
