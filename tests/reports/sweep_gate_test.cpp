@@ -200,6 +200,81 @@ TEST(Sweep, ScenariosRunInParallelGiveTheSameResultsInOrder) {
   }
 }
 
+struct Hrp2Run {
+  RobotModel model;
+  RobotProfile profile;
+  FeasibilityLookup lookup;
+};
+
+const Hrp2Run& hrp2Run() {
+  static const Hrp2Run* r = [] {
+    const std::string dir = std::string(CLEARSTEP_MESHES_DIR) + "/hrp2/";
+    RobotModel model = loadRobot(dir + "hrp2.urdf");
+    RobotProfile profile = loadProfile(dir + "hrp2_profile.json", model);
+    FeasibilityLookup lookup = feasibilityLookup(readFeasibilityTable(dir + "feasibility.json"));
+    return new Hrp2Run{std::move(model), std::move(profile), std::move(lookup)};
+  }();
+  return *r;
+}
+
+TEST(Sweep, ShardsMergedEqualTheUnshardedRunRowForRow) {
+  // One feasible obstacle (plans and verifies) and infeasible ones, over 3 shards.
+  const std::vector<Scenario> grid = obstacleGrid({0.02, 0.05}, {0.05, 0.26});
+  ScenarioOptions o;
+  o.repair_enabled = false;
+  o.repair.planner.waypoint_period = 0.02;
+  o.repair.verify.sample_period_s = 0.01;
+  const Hrp2Run& R = hrp2Run();
+  const std::vector<ScenarioResult> whole = runScenarios(grid, R.model, R.profile, R.lookup, o);
+  std::vector<std::vector<ScenarioResult>> parts;
+  for (int i = 3; i >= 1; --i)  // any order
+    parts.push_back(parseSweepCsv(
+        sweepCsv(runScenarios(shardOf(grid, i, 3), R.model, R.profile, R.lookup, o)), "shard"));
+  const std::vector<ScenarioResult> merged = mergeSweeps(parts);
+  ASSERT_EQ(merged.size(), whole.size());
+  std::size_t planned = 0;
+  for (std::size_t i = 0; i < whole.size(); ++i) {
+    ScenarioResult a = whole[i], b = merged[i];
+    a.seconds = b.seconds = 0;
+    EXPECT_TRUE(sameResult(a, b)) << a.name << " vs " << b.name;
+    planned += a.outcome != Outcome::Infeasible;
+  }
+  EXPECT_GE(planned, 1u) << "the grid should hold at least one planned obstacle";
+}
+
+TEST(Gate, FailsWhenThePlannerIsBrokenAndPassesWhenRestored) {
+  // Scenarios the committed baseline records as certified safe.
+  const GateSuite suite =
+      readGateSuite(std::string(CLEARSTEP_SOURCE_DIR) + "/tests/gate/suite.json");
+  const std::vector<GateBaselineEntry> baseline =
+      readGateBaseline(std::string(CLEARSTEP_SOURCE_DIR) + "/tests/gate/baseline.json");
+  std::vector<Scenario> safe;
+  for (const Scenario& s : suite.scenarios)
+    for (const GateBaselineEntry& b : baseline)
+      if (b.name == s.name && b.outcome == Outcome::CertifiedSafe && safe.size() < 2)
+        safe.push_back(s);
+  ASSERT_EQ(safe.size(), 2u) << "the baseline should have certified-safe scenarios";
+  const Hrp2Run& R = hrp2Run();
+  ScenarioOptions restored;
+  restored.repair_enabled = suite.repair;
+  ScenarioOptions broken = restored;  // every planner margin set to zero
+  StepOverOptions& p = broken.repair.planner;
+  p.sagittal_clearance = 0;
+  p.sagittal_buffer = 0;
+  p.sagittal_meshes = false;
+  p.interior.delta_x = p.interior.delta_z = p.interior.delta_x_far = p.interior.delta_z_far = 0;
+  auto failing = [&](const ScenarioOptions& o) {
+    std::size_t n = 0;
+    for (const GateFinding& f :
+         compareWithBaseline(runScenarios(safe, R.model, R.profile, R.lookup, o), baseline,
+                             suite.clearance_drop_threshold_m))
+      n += f.fails;
+    return n;
+  };
+  EXPECT_GT(failing(broken), 0u) << "the gate did not notice a planner with zero margins";
+  EXPECT_EQ(failing(restored), 0u) << "the gate fails on the planner the baseline was made with";
+}
+
 // ---- the gate ----
 
 TEST(Gate, ComparisonFailsOnEveryRegressionKindOnly) {
