@@ -148,6 +148,12 @@ TriangleMesh loadMesh(const std::string& path, const MeshLoadLimits& limits,
     if (collector.non_triangles > 0)
       warnings->push_back(path + ": ignored " + std::to_string(collector.non_triangles) +
                           " non-triangle faces");
+    const MeshTopology topo = analyzeTopology(collector.mesh);
+    if (!topo.closed())
+      warnings->push_back(path + ": the mesh is not closed (" +
+                          std::to_string(topo.boundary_edges) + " boundary edges, " +
+                          std::to_string(topo.nonmanifold_edges) +
+                          " non-manifold edges): a body inside it cannot be detected");
   }
   return std::move(collector.mesh);
 }

@@ -22,9 +22,13 @@ namespace fs = std::filesystem;
 class CapturingHandler : public console_bridge::OutputHandler {
  public:
   void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
-    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) messages.push_back(text);
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR)
+      messages.push_back(text);
+    else if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN)
+      warnings.push_back(text);
   }
-  std::vector<std::string> messages;
+  std::vector<std::string> messages;  ///< errors
+  std::vector<std::string> warnings;
 };
 
 std::mutex& parseMutex() {
@@ -228,7 +232,7 @@ RobotModel loadRobotFromString(const std::string& urdf_xml, const std::string& b
   for (const std::string& r : options.search_roots) addRoot(r, "search root");
 
   urdf::ModelInterfaceSharedPtr urdf;
-  std::vector<std::string> parse_messages;
+  std::vector<std::string> parse_messages, parse_warnings;
   {
     std::lock_guard<std::mutex> lock(parseMutex());
     CapturingHandler handler;
@@ -241,12 +245,17 @@ RobotModel loadRobotFromString(const std::string& urdf_xml, const std::string& b
     }
     console_bridge::useOutputHandler(previous);
     parse_messages = std::move(handler.messages);
+    parse_warnings = std::move(handler.warnings);
   }
-  if (!urdf) {
+  // urdfdom logs some malformed elements as errors and still returns a model without them (a
+  // <collision> whose <origin> has "nan" is dropped, a link whose <inertial> does not parse loses
+  // its geometry): any error is fatal, or a link could silently lose its collision geometry.
+  if (!urdf || !parse_messages.empty()) {
     std::string why;
     for (const std::string& m : parse_messages) why += (why.empty() ? "" : "; ") + m;
     fail(ctx, "not a valid URDF" + (why.empty() ? std::string() : ": " + why));
   }
+  for (const std::string& w : parse_warnings) ctx.warnings.push_back("urdfdom: " + w);
   // Packages not given explicitly: a directory of that name above the URDF (ROS layout).
   // Resolved lazily below by scanning mesh URIs.
   std::vector<urdf::GeometrySharedPtr> all_geometry;

@@ -19,9 +19,15 @@ struct RobotOptions {
   std::vector<std::string> packages;  ///< NAME=DIR
   std::string profile;                ///< empty: <urdf stem>_profile.json beside the URDF, if any
   bool no_profile = false;
+  /** Input limits (RobotLoadOptions, MeshLoadLimits); the defaults are theirs. */
+  std::uintmax_t max_urdf_bytes = RobotLoadOptions{}.max_urdf_bytes;
+  std::uintmax_t max_mesh_bytes = MeshLoadLimits{}.max_file_bytes;
+  std::size_t max_triangles = MeshLoadLimits{}.max_triangles;
+  std::size_t max_joints = RobotLoadOptions{}.max_joints;
 };
 
-/** Adds --robot, --package, --profile and --no-profile to a (sub)command. */
+/** Adds --robot, --package, --profile, --no-profile and the input limits (--max-urdf-bytes,
+ *  --max-mesh-bytes, --max-triangles, --max-joints) to a (sub)command. */
 void addRobotOptions(CLI::App& app, RobotOptions& options);
 
 /** The loaded robot and, when one was found or given, its profile. */
@@ -31,7 +37,8 @@ struct LoadedRobot {
   std::string urdf_path;
 };
 
-/** Loads what the options select. @throws std::runtime_error with a clear message. */
+/** Loads what the options select. @throws std::runtime_error with a clear message; a limit
+ *  that was hit is named by its command-line option. */
 LoadedRobot loadSelectedRobot(const RobotOptions& options);
 
 /** Directory of the bundled models: $CLEARSTEP_MESHES_DIR, the source tree's meshes/, or the

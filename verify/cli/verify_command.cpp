@@ -10,9 +10,12 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <stdexcept>
+#include <utility>
 
 namespace clearstep::cli {
 
@@ -120,6 +123,9 @@ void addVerifyOptions(CLI::App& cmd, VerifyOptions& o, const std::string& prefix
                  "Required CoM/ZMP margin inside the support polygon, m")
       ->capture_default_str();
   cmd.add_option("--threads", o.threads, "Worker threads")->capture_default_str();
+  cmd.add_option("--max-samples", o.max_samples,
+                 "Refuse plans needing more samples than this (duration / sample period)")
+      ->capture_default_str();
 }
 
 void writeVerifyOutputs(const VerificationReport& report, const ReportInput& input,
@@ -149,24 +155,39 @@ void addVerifyCommand(CLI::App& app, int* exit_code) {
       "The plan is CSV (t, base_x..base_qz, one column per joint; see planner/README.md)");
   cmd->add_option("--obstacle", a->obstacle,
                   "Obstacle JSON file; overrides the one the plan records (required with --csv)");
-  cmd->add_option("--obstacle-x", a->obstacle_x,
-                  "x of the obstacle's near face, m (overrides the plan's; required with --csv)");
+  CLI::Option* obstacle_x = cmd->add_option(
+      "--obstacle-x", a->obstacle_x,
+      "x of the obstacle's near face, m (overrides the plan's; required with --csv)");
   addVerifyOptions(*cmd, a->options, "");
   cmd->add_option("--json", a->json, "Write the full report as JSON to this file");
   cmd->add_option("--report", a->report_dir,
                   "Write the safety report into this directory: index.html (self-contained), "
                   "samples.csv, pairs.csv, violations.csv, report.json, junit.xml "
                   "(see reports/README.md)");
-  cmd->callback([a, exit_code] {
+  cmd->callback([a, exit_code, obstacle_x] {
+    // Given explicitly, a non-finite value is an error, not "use the plan's".
+    if (obstacle_x->count() > 0 && !std::isfinite(a->obstacle_x))
+      throw std::invalid_argument("verify: --obstacle-x " + obstacle_x->as<std::string>() +
+                                  " must be a finite number of metres");
+    a->options.validate();
     const LoadedRobot robot = loadSelectedRobot(a->robot);
     if (!robot.profile)
       throw std::runtime_error("verify: the robot has no profile; give --profile FILE.json");
     Plan plan = a->csv ? importPlanCsv(a->plan, robot.model, *robot.profile) : readPlan(a->plan);
     if (!a->obstacle.empty()) plan.obstacle = readObstacle(a->obstacle);
     if (std::isfinite(a->obstacle_x)) plan.obstacle_x = a->obstacle_x;
-    const Scene scene = sceneFromPlan(plan);
     const auto start = std::chrono::steady_clock::now();
-    const VerificationReport report = verify(plan, robot.model, *robot.profile, scene, a->options);
+    // A plan that does not fit the robot (joint names, robot name, duration) or records no
+    // obstacle: name the file, since these messages come from past the reader.
+    const auto [scene, report] = [&] {
+      try {
+        Scene s = sceneFromPlan(plan);
+        VerificationReport r = verify(plan, robot.model, *robot.profile, s, a->options);
+        return std::make_pair(std::move(s), std::move(r));
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument("verify: " + a->plan + ": " + e.what());
+      }
+    }();
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     printVerifySummary(report, plan, seconds);

@@ -119,6 +119,9 @@ void VerifyOptions::validate() const {
   if (max_bisection_depth < 1 || max_bisection_depth > 60)
     throw std::invalid_argument("VerifyOptions::validate(): max_bisection_depth = " +
                                 std::to_string(max_bisection_depth) + " must be in [1, 60]");
+  if (max_samples < 2)
+    throw std::invalid_argument("VerifyOptions::validate(): max_samples = " +
+                                std::to_string(max_samples) + " must be >= 2");
   if (threads < 1 || threads > 256)
     throw std::invalid_argument("VerifyOptions::validate(): threads = " + std::to_string(threads) +
                                 " must be in [1, 256]");
@@ -134,6 +137,15 @@ void VerifyOptions::validate() const {
 VerificationReport verify(const Plan& plan, const RobotModel& model, const RobotProfile& profile,
                           const Scene& scene, const VerifyOptions& options) {
   options.validate();
+  {
+    const double samples = (plan.endTime() - plan.startTime()) / options.sample_period_s + 1;
+    if (!(samples <= static_cast<double>(options.max_samples)))
+      throw std::invalid_argument(
+          "verify(): the plan's " + num(plan.endTime() - plan.startTime()) +
+          " s at a sample period of " + num(options.sample_period_s) + " s needs " +
+          num(std::ceil(samples)) +
+          " samples, more than max_samples = " + std::to_string(options.max_samples));
+  }
   for (const SceneBox& b : scene.obstacles)
     if (!b.p_WC.allFinite() || !b.size.allFinite() || (b.size.array() <= 0).any())
       throw std::invalid_argument("verify(): obstacle '" + b.name +

@@ -20,6 +20,8 @@
 #include <clearstep/verify/report.h>
 #include <clearstep/verify/scene.h>
 
+#include <cstddef>
+
 namespace clearstep {
 
 /** Options of verify(); units in the names. */
@@ -44,15 +46,20 @@ struct VerifyOptions {
   bool check_balance = true, check_kinematics = true;
   bool check_zmp = true;  ///< ZMP (dynamic) in addition to the CoM projection (quasi-static)
   int threads = 1;        ///< worker threads for the collision checks
+  /** Refuse a plan whose duration / sample_period_s exceeds this many samples (a 1e7 s plan,
+   *  or a 1e-9 s period, would otherwise run for days): hitting it is bad input. */
+  std::size_t max_samples = 2'000'000;
 
   /** @throws std::invalid_argument naming the option and its value when inconsistent:
-   *  negative margins, non-positive periods, depth outside [1, 60], threads < 1, ... */
+   *  negative margins, non-positive periods, depth outside [1, 60], threads < 1,
+   *  max_samples < 2, ... */
   void validate() const;
 };
 
 /** Verifies a plan for a robot (model + profile) in a scene.
  *  @throws std::invalid_argument when the plan does not fit the model (unknown joint names,
- *  robot name mismatch) or the options are invalid; a collision, limit or balance problem is a
+ *  robot name mismatch), the options are invalid, or the plan needs more than
+ *  options.max_samples samples; a collision, limit or balance problem is a
  *  verdict, not an exception. */
 VerificationReport verify(const Plan& plan, const RobotModel& model, const RobotProfile& profile,
                           const Scene& scene, const VerifyOptions& options = {});
