@@ -25,11 +25,18 @@ namespace fs = std::filesystem;
   throw std::runtime_error("loadMesh(): " + path + ": " + what);
 }
 
-bool isCollada(const std::string& path) {
+std::string lowerExtension(const std::string& path) {
   std::string ext = fs::path(path).extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext == ".dae";
+  return ext;
 }
+
+bool isCollada(const std::string& path) { return lowerExtension(path) == ".dae"; }
+
+/** The formats read (by extension; assimp then uses only that importer). assimp's other
+ *  importers are not exposed to untrusted files: its PLY importer, for one, loops for minutes
+ *  and leaks on a malformed 316-byte file (found by fuzz_mesh). */
+constexpr const char* kMeshFormats[] = {".stl", ".dae", ".obj"};
 
 /** COLLADA <unit meter="..."/> scale, read from the file's asset header as ROS tools (rviz)
  *  do; 1 when absent. assimp puts this factor into the root transform, which we clear. */
@@ -114,6 +121,14 @@ TriangleMesh loadMesh(const std::string& path, const MeshLoadLimits& limits,
   const fs::file_status st = fs::status(path, ec);
   if (ec || !fs::exists(st)) fail(path, "file not found");
   if (!fs::is_regular_file(st)) fail(path, "not a regular file");
+  {
+    const std::string ext = lowerExtension(path);
+    bool supported = false;
+    for (const char* f : kMeshFormats) supported = supported || ext == f;
+    if (!supported)
+      fail(path,
+           "unsupported mesh format '" + ext + "': only .stl, .dae (COLLADA) and .obj are read");
+  }
   const std::uintmax_t bytes = fs::file_size(path, ec);
   if (ec) fail(path, "cannot read its size: " + ec.message());
   if (bytes == 0) fail(path, "the file is empty");

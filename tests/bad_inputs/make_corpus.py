@@ -200,7 +200,16 @@ model_case("mesh_directory",
            ["link 'base' <collision>", "not a regular file"])
 model_case("mesh_unsupported_format",
            urdf(link("base", geom='<mesh filename="meshes/points.xyz"/>')),
-           ["link 'base' <collision>", "meshes/points.xyz", "cannot be read as a mesh"])
+           ["link 'base' <collision>", "meshes/points.xyz", "unsupported mesh format '.xyz'"])
+write("urdf/meshes/hang.ply", open(os.path.join(HERE, "..", "fuzz", "corpus", "mesh",
+                                                "regression_ply_hang"), "rb").read()[1:])
+model_case("mesh_ply_refused",
+           urdf(link("base", geom='<mesh filename="meshes/hang.ply"/>')),
+           ["link 'base' <collision>", "meshes/hang.ply", "unsupported mesh format '.ply'"],
+           note="assimp's PLY importer hangs on this file (found by fuzz_mesh): PLY is refused")
+model_case("no_collision_geometry", urdf(link("base", geom="")),
+           ["none (no collision geometry)"], exit=0,
+           note="the summary printed +-1.8e308 bounds for an empty box (fixed)")
 model_case("mesh_empty",
            urdf(link("base", geom='<mesh filename="meshes/empty.stl"/>')),
            ["link 'base' <collision>", "meshes/empty.stl", "empty"])

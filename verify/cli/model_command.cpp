@@ -16,12 +16,17 @@ namespace clearstep::cli {
 namespace {
 
 nlohmann::json boxJson(const Eigen::AlignedBox3d& b) {
+  if (b.isEmpty()) return nullptr;  // no collision geometry
   return {{"min", {b.min().x(), b.min().y(), b.min().z()}},
           {"max", {b.max().x(), b.max().y(), b.max().z()}},
           {"size", {b.sizes().x(), b.sizes().y(), b.sizes().z()}}};
 }
 
 void printBox(std::ostream& out, const char* label, const Eigen::AlignedBox3d& b) {
+  if (b.isEmpty()) {
+    out << "  " << label << ": none (no collision geometry)\n";
+    return;
+  }
   out << std::fixed << std::setprecision(4) << "  " << label << ": x [" << b.min().x() << ", "
       << b.max().x() << "]  y [" << b.min().y() << ", " << b.max().y() << "]  z [" << b.min().z()
       << ", " << b.max().z() << "] m  (size " << b.sizes().x() << " x " << b.sizes().y() << " x "

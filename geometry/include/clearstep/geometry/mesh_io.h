@@ -14,7 +14,9 @@ struct MeshLoadLimits {
   std::size_t max_triangles = 2'000'000;       ///< refuse meshes with more triangles
 };
 
-/** Loads every mesh of a file (STL, COLLADA, OBJ, ... whatever assimp reads) into one mesh in
+/** Loads every mesh of a file (STL, COLLADA or OBJ, by its extension, case-insensitive; other
+ *  formats assimp could read are refused, to keep its less robust importers away from untrusted
+ *  files) into one mesh in
  *  the file's own frame, metres assumed. Node transforms below the root are applied; the root
  *  node's transform is cleared the way ROS tools do, so a COLLADA file's up-axis conversion is
  *  ignored. A COLLADA `<unit meter="...">` is applied. Warnings are appended to `warnings`
@@ -22,8 +24,8 @@ struct MeshLoadLimits {
  *  non-triangle faces ignored, and a mesh that is not closed (boundary or non-manifold edges:
  *  it still bounds distances, but a body completely inside it cannot be detected). Open and
  *  non-manifold meshes are warned about, not rejected, because many published models have them.
- *  @throws std::runtime_error naming the file when it is missing, unreadable, over a limit, has
- *  no triangles or contains non-finite coordinates. */
+ *  @throws std::runtime_error naming the file when it is missing, of another format, unreadable,
+ *  over a limit, has no triangles or contains non-finite coordinates. */
 TriangleMesh loadMesh(const std::string& path, const MeshLoadLimits& limits = {},
                       std::vector<std::string>* warnings = nullptr);
 
