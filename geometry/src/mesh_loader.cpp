@@ -7,6 +7,7 @@
 #include <assimp/Importer.hpp>
 
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -59,6 +60,60 @@ double colladaUnitScale(const std::string& path) {
   if (!(scale > 0) || !std::isfinite(scale))
     fail(path, "<unit meter=\"" + m[1].str() + "\"> is not a positive number");
   return scale;
+}
+
+/** assimp 5.2's COLLADA importer loops, allocating gigabytes, on a number list holding a
+ *  non-numeric byte or more numbers than its `count` (found by fuzz_mesh: 2.4 GB and minutes
+ *  for a 1 kB file). The number lists (<float_array>, <int_array>, <p>, <vcount>, <v>) are
+ *  therefore checked first: only number characters, and exactly `count` numbers where given. */
+void checkColladaNumberLists(const std::string& path, std::uintmax_t bytes) {
+  std::ifstream in(path, std::ios::binary);
+  std::string text(static_cast<std::size_t>(bytes), '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  for (const char* tag : {"float_array", "int_array", "p", "vcount", "v"}) {
+    const std::string open = std::string("<") + tag, close = std::string("</") + tag + ">";
+    for (std::size_t at = text.find(open); at != std::string::npos;
+         at = text.find(open, at + open.size())) {
+      const std::size_t name_end = at + open.size();
+      if (name_end >= text.size() ||
+          (text[name_end] != '>' && !std::isspace(static_cast<unsigned char>(text[name_end]))))
+        continue;  // another element, e.g. <param> for <p>
+      const std::size_t gt = text.find('>', name_end);
+      if (gt == std::string::npos) break;
+      if (text[gt - 1] == '/') continue;  // empty element
+      const std::size_t end = text.find(close, gt);
+      if (end == std::string::npos) fail(path, "COLLADA <" + std::string(tag) + "> is not closed");
+      std::size_t numbers = 0;
+      bool in_number = false;
+      for (std::size_t i = gt + 1; i < end; ++i) {
+        const unsigned char c = static_cast<unsigned char>(text[i]);
+        if (std::isspace(c)) {
+          in_number = false;
+          continue;
+        }
+        if (!(std::isdigit(c) || c == '.' || c == '-' || c == '+' || c == 'e' || c == 'E'))
+          fail(path, "COLLADA <" + std::string(tag) +
+                         "> holds a character that is not part of a number (byte " +
+                         std::to_string(i) + ")");
+        if (!in_number) ++numbers;
+        in_number = true;
+      }
+      const std::string attrs = text.substr(name_end, gt - name_end);
+      const std::size_t count_at = attrs.find("count=\"");
+      if (count_at != std::string::npos &&
+          (std::string(tag) == "float_array" || std::string(tag) == "int_array")) {
+        const std::string digits =
+            attrs.substr(count_at + 7, attrs.find('"', count_at + 7) - count_at - 7);
+        if (digits.empty() || digits.size() > 18 ||
+            digits.find_first_not_of("0123456789") != std::string::npos ||
+            std::stoull(digits) != numbers)
+          fail(path, "COLLADA <" + std::string(tag) + " count=\"" + digits + "\"> holds " +
+                         std::to_string(numbers) + " numbers");
+      }
+      at = end;
+    }
+  }
 }
 
 struct Collector {
@@ -135,6 +190,8 @@ TriangleMesh loadMesh(const std::string& path, const MeshLoadLimits& limits,
   if (bytes > limits.max_file_bytes)
     fail(path, std::to_string(bytes) + " bytes exceeds the limit of " +
                    std::to_string(limits.max_file_bytes) + " (MeshLoadLimits::max_file_bytes)");
+
+  if (isCollada(path)) checkColladaNumberLists(path, bytes);
 
   Assimp::Importer importer;
   // Points and lines are dropped rather than kept as degenerate faces.

@@ -207,6 +207,20 @@ model_case("mesh_ply_refused",
            urdf(link("base", geom='<mesh filename="meshes/hang.ply"/>')),
            ["link 'base' <collision>", "meshes/hang.ply", "unsupported mesh format '.ply'"],
            note="assimp's PLY importer hangs on this file (found by fuzz_mesh): PLY is refused")
+hang = open(os.path.join(HERE, "..", "fuzz", "corpus", "mesh", "regression_collada_hang"),
+            "rb").read()[1:]
+write("urdf/meshes/collada_bad_byte.dae", hang.replace(b'count="12"', b'count="24"'))
+write("urdf/meshes/collada_bad_count.dae", hang.replace(b"7\xba5", b"7 5"))
+model_case("mesh_collada_bad_byte",
+           urdf(link("base", geom='<mesh filename="meshes/collada_bad_byte.dae"/>')),
+           ["link 'base' <collision>", "meshes/collada_bad_byte.dae", "COLLADA <p>",
+            "not part of a number"],
+           note="assimp looped allocating 2.4 GB on this 1 kB file (found by fuzz_mesh)")
+model_case("mesh_collada_bad_count",
+           urdf(link("base", geom='<mesh filename="meshes/collada_bad_count.dae"/>')),
+           ["link 'base' <collision>", "meshes/collada_bad_count.dae",
+            "<float_array count=\"12\"> holds 24 numbers"],
+           note="assimp looped allocating gigabytes on this file (found by fuzz_mesh)")
 model_case("no_collision_geometry", urdf(link("base", geom="")),
            ["none (no collision geometry)"], exit=0,
            note="the summary printed +-1.8e308 bounds for an empty box (fixed)")

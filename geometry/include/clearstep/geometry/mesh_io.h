@@ -24,6 +24,8 @@ struct MeshLoadLimits {
  *  non-triangle faces ignored, and a mesh that is not closed (boundary or non-manifold edges:
  *  it still bounds distances, but a body completely inside it cannot be detected). Open and
  *  non-manifold meshes are warned about, not rejected, because many published models have them.
+ *  COLLADA number lists (<float_array>, <int_array>, <p>, <vcount>, <v>) must hold only numbers,
+ *  and exactly `count` of them where an array gives one (assimp loops on anything else).
  *  @throws std::runtime_error naming the file when it is missing, of another format, unreadable,
  *  over a limit, has no triangles or contains non-finite coordinates. */
 TriangleMesh loadMesh(const std::string& path, const MeshLoadLimits& limits = {},
