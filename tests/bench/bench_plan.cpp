@@ -17,13 +17,7 @@ const test::Hrp2Planning& hrp2() {
   return *r;
 }
 
-/** The paper's method as written: its planar 2D check, the waist above the stance sole. */
-StepOverOptions paperOptions() {
-  StepOverOptions o;
-  o.sagittal_meshes = false;
-  o.single_support_com_margin = 0.0;
-  return o;
-}
+using test::paperOptions;
 
 /** planStepOver() for a box of height state.range(0) mm, 50 mm deep; state.range(1) = 1 plans
  *  with paperOptions(), 0 with the defaults. */

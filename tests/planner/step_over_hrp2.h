@@ -9,6 +9,7 @@
 #include <clearstep/geometry/robot_loader.h>
 #include <clearstep/planner/feasibility.h>
 #include <clearstep/planner/feasibility_lookup.h>
+#include <clearstep/planner/step_over_planner.h>
 
 #include <array>
 #include <filesystem>
@@ -84,5 +85,17 @@ struct Hrp2Planning {
     lookup = feasibilityLookup(committed_table ? readFeasibilityTable(table) : hrp2StandInTable());
   }
 };
+
+/** The paper's method as written: the 2D check on the profile's planar sagittal outline only
+ *  and the waist above the stance sole. Our defaults (projected leg meshes, CoM-based waist y)
+ *  reject the 50 x 150 mm box on the bundled HRP-2 (the rolled rear shank's mesh comes within
+ *  10 mm of the obstacle in Phase 3); these tests check the method's properties on the plan the
+ *  method itself makes. tests/verify/test_verify_planned.cpp covers the defaults. */
+inline StepOverOptions paperOptions() {
+  StepOverOptions o;
+  o.sagittal_meshes = false;
+  o.single_support_com_margin = 0.0;
+  return o;
+}
 
 }  // namespace clearstep::test

@@ -28,17 +28,9 @@ const test::Hrp2Planning& hrp2() {
   return *r;
 }
 
-/** The paper's method as written: the 2D check on the profile's planar sagittal outline only
- *  and the waist above the stance sole. Our defaults (projected leg meshes, CoM-based waist y)
- *  reject the 50 x 150 mm box on the bundled HRP-2 (the rolled rear shank's mesh comes within
- *  10 mm of the obstacle in Phase 3); these tests check the method's properties on the plan the
- *  method itself makes. tests/verify/test_verify_planned.cpp covers the defaults. */
-StepOverOptions paperOptions() {
-  StepOverOptions o;
-  o.sagittal_meshes = false;
-  o.single_support_com_margin = 0.0;
-  return o;
-}
+/** The paper's method as written (test::paperOptions()): our defaults reject this box on the
+ *  bundled HRP-2; tests/verify/test_verify_planned.cpp covers the defaults. */
+using test::paperOptions;
 
 /** The 50 x 150 mm box planned once with paperOptions(). */
 const PlanResult& box150() {
