@@ -7,6 +7,7 @@
 #include <clearstep/geometry/robot_loader.h>
 #include <clearstep/geometry/robot_model.h>
 #include <clearstep/planner/plan.h>
+#include <clearstep/verify/scene.h>
 
 #include <Eigen/Geometry>
 
@@ -252,6 +253,13 @@ inline Plan standingPlan(const TestRobot& robot, double duration = 1.0,
                          standingConfiguration(robot.profile, robot.model)};
   return planFromFunction(
       robot.model, linspace(0, duration, 5), [pose](double) { return pose; }, std::move(support));
+}
+
+/** A scene with one box on the floor, near face at x_near, 1 m wide (m). */
+inline Scene boxAt(double x_near, double depth, double height) {
+  Scene s;
+  s.obstacles.push_back(obstacleBox(Obstacle{depth, height, 1.0}, x_near));
+  return s;
 }
 
 }  // namespace clearstep::test

@@ -14,14 +14,7 @@
 namespace clearstep {
 namespace {
 
-Scene boxAt(double x_near, double depth, double height) {
-  Obstacle o;
-  o.depth = depth;
-  o.height = height;
-  Scene s;
-  s.obstacles.push_back(obstacleBox(o, x_near));
-  return s;
-}
+using test::boxAt;
 
 struct Job {
   Plan plan;

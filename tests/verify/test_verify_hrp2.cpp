@@ -22,14 +22,7 @@ class VerifyHrp2 : public ::testing::Test {
   std::optional<test::TestRobot> robot_;
 };
 
-Scene boxAt(double x_near, double depth, double height) {
-  Obstacle o;
-  o.depth = depth;
-  o.height = height;
-  Scene s;
-  s.obstacles.push_back(obstacleBox(o, x_near));
-  return s;
-}
+using test::boxAt;
 
 TEST_F(VerifyHrp2, StandingClearOfABoxIsCertifiedSafe) {
   const Plan plan = test::standingPlan(*robot_, 2.0);

@@ -29,11 +29,7 @@ const test::TestRobot& hrp4c() {
   return *robot;
 }
 
-Scene boxAt(double x_near, double depth, double height) {
-  Scene s;
-  s.obstacles.push_back(obstacleBox(Obstacle{depth, height, 1.0}, x_near));
-  return s;
-}
+using test::boxAt;
 
 /** Standing, the right shoulder pitching by `amplitude` and back over [0, 2] s (sin^2 profile). */
 Plan armSwing(double amplitude) {
