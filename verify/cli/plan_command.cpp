@@ -213,6 +213,14 @@ void addPlannerOptions(CLI::App& cmd, PlannerArgs& a, bool with_obstacle) {
       ->capture_default_str();
   cmd.add_option("--knots", a.knots, "Step 9: knot spacing: chord, centripetal or uniform")
       ->capture_default_str();
+  cmd.add_option("--step-length", o.initial_step_length,
+                 "Steps 3/12: start from this step length instead of eq. (2)'s, m (still shrunk "
+                 "when a check fails)")
+      ->check(CLI::PositiveNumber);
+  cmd.add_option("--waist-height", o.initial_waist_height,
+                 "Steps 10/11: start from this waist height instead of eq. (5)'s, m (still "
+                 "lowered when a leg cannot reach)")
+      ->check(CLI::PositiveNumber);
   cmd.add_option("--waist-travel", o.waist_travel_scale,
                  "Step 10: share of eq. (5)'s waist travel in Phases 1 and 3 (0..1)")
       ->capture_default_str();
