@@ -112,6 +112,8 @@ void validateStepOverOptions(const StepOverOptions& o) {
   nonNegative("sagittal_buffer", o.sagittal_buffer);
   nonNegative("self_clearance", o.self_clearance);
   nonNegative("swing_raise_step", o.swing_raise_step);
+  nonNegative("phase3_waist_lift", o.phase3_waist_lift);
+  nonNegative("phase1_waist_lift", o.phase1_waist_lift);
   nonNegative("swing_max_raise", o.swing_max_raise);
   nonNegative("single_support_com_margin", o.single_support_com_margin);
   nonNegative("floor_tolerance", o.floor_tolerance);
@@ -328,6 +330,8 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
     in1.interior.delta_z += swing_raise[0];
     in1.interior.delta_z_far += swing_raise[0];
     in3.interior.delta_z += swing_raise[1];
+    in1.waist_lift = {o.phase1_waist_lift, o.phase1_waist_lift, o.phase1_waist_lift, 0.0};
+    in3.waist_lift = {0.0, o.phase3_waist_lift, o.phase3_waist_lift, o.phase3_waist_lift};
     in3.interior.delta_z_far += swing_raise[1];
     const std::string raise_text = swing_raise[0] > 0 || swing_raise[1] > 0
                                        ? ", swing raise front " + fmt(swing_raise[0]) +
@@ -344,15 +348,19 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
     }
     motion.front = front.foot;
     motion.rear = rear.foot;
-    motion.waist[detail::kApproach] = makeP0WaistTrajectory(
-        p_stand, raisedMidpoint(p_stand, p1, 0.0), p1, T.approach_start, o.durations.approach);
+    const Eigen::Vector3d p1_lifted = p1 + Eigen::Vector3d(0.0, 0.0, o.phase1_waist_lift);
+    motion.waist[detail::kApproach] =
+        makeP0WaistTrajectory(p_stand, raisedMidpoint(p_stand, p1_lifted, 0.0), p1_lifted,
+                              T.approach_start, o.durations.approach);
     motion.waist[detail::kPhase1] = front.waist;
     motion.waist[detail::kPhase2] = makeP0WaistTrajectory(p4, raisedMidpoint(p4, p1p, 0.0), p1p,
                                                           T.phase2_start, o.durations.phase2, o.p0);
     motion.waist[detail::kPhase3] = rear.waist;
     const Eigen::Vector3d p_end = p_stand + Eigen::Vector3d(s_l, 0.0, 0.0);
-    motion.waist[detail::kSettle] = makeP0WaistTrajectory(
-        p4p, raisedMidpoint(p4p, p_end, 0.0), p_end, T.settle_start, o.durations.settle);
+    const Eigen::Vector3d p4p_lifted = p4p + Eigen::Vector3d(0.0, 0.0, o.phase3_waist_lift);
+    motion.waist[detail::kSettle] =
+        makeP0WaistTrajectory(p4p_lifted, raisedMidpoint(p4p_lifted, p_end, 0.0), p_end,
+                              T.settle_start, o.durations.settle);
     std::vector<double> control_times = {front.foot.knots[1], front.foot.knots[2],
                                          rear.foot.knots[1], rear.foot.knots[2]};
 

@@ -346,8 +346,8 @@ SwingPlan planSwing(const CheckContext& ctx, const Obstacle& obstacle, const Swi
     const std::array<Eigen::Vector2d, 4> poly = {
         Eigen::Vector2d(f1.x, f1.z), Eigen::Vector2d(ip.f2.x, ip.f2.z),
         Eigen::Vector2d(ip.f3.x, ip.f3.z), Eigen::Vector2d(f4.x, f4.z)};
-    const std::array<Eigen::Vector3d, 4> p =
-        equalRatioWaistPoints(in.waist_start, in.waist_end, poly);
+    std::array<Eigen::Vector3d, 4> p = equalRatioWaistPoints(in.waist_start, in.waist_end, poly);
+    for (std::size_t i = 0; i < 4; ++i) p[i].z() += in.waist_lift[i];
     std::string why;
     if (!soleAngleForAnkle(ctx, leg, p[1], ip.f2.x, in.foot_y, ip.f2.z, target2, ip.f2.alpha,
                            out.alpha2_limit, why)) {
@@ -453,7 +453,7 @@ SwingPlan planSwing(const CheckContext& ctx, const Obstacle& obstacle, const Swi
     out.f3_moved_back = true;
   }
   out.foot = traj;
-  out.waist = makeEqualRatioWaistTrajectory(in.waist_start, in.waist_end, traj);
+  out.waist = makeEqualRatioWaistTrajectory(in.waist_start, in.waist_end, traj, in.waist_lift);
   out.ok = true;
   return out;
 }

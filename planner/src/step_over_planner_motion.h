@@ -123,6 +123,7 @@ struct SwingInputs {
   double t_start = 0, duration = 0;        ///< s
   double x_o = 0, s_l = 0, r_h = 0;
   InteriorPointOptions interior;  ///< step 8 margins of this foot (options + any swing raise)
+  std::array<double, 4> waist_lift{};  ///< m, added to the z of the waist's four points
 };
 
 SwingPlan planSwing(const CheckContext& ctx, const Obstacle& obstacle, const SwingInputs& in);

@@ -47,8 +47,20 @@ std::array<Eigen::Vector3d, 4> equalRatioWaistPoints(
 
 WaistTrajectory makeEqualRatioWaistTrajectory(const Eigen::Vector3d& p1, const Eigen::Vector3d& p4,
                                               const FootTrajectory& foot) {
-  const std::array<Eigen::Vector3d, 4> p =
+  return makeEqualRatioWaistTrajectory(p1, p4, foot, {0.0, 0.0, 0.0, 0.0});
+}
+
+WaistTrajectory makeEqualRatioWaistTrajectory(const Eigen::Vector3d& p1, const Eigen::Vector3d& p4,
+                                              const FootTrajectory& foot,
+                                              const std::array<double, 4>& z_lift) {
+  std::array<Eigen::Vector3d, 4> p =
       equalRatioWaistPoints(p1, p4, controlPolylineXZ(foot.control_points));
+  for (std::size_t i = 0; i < 4; ++i) {
+    if (!std::isfinite(z_lift[i]))
+      throw std::invalid_argument("makeEqualRatioWaistTrajectory(): z_lift[" + std::to_string(i) +
+                                  "] = " + num(z_lift[i]) + " m is not finite");
+    p[i].z() += z_lift[i];
+  }
   WaistTrajectory traj;
   traj.control_points.assign(p.begin(), p.end());
   traj.knots.assign(foot.knots.begin(), foot.knots.end());

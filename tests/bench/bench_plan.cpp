@@ -1,6 +1,6 @@
 // Speed of the step-over planner on the bundled HRP-2 (target: median under 20 ms): the paper's
-// 50 x 150 mm box with the paper's planar check, the same box with our defaults (infeasible: the
-// time to say so), 50 x 130 mm with the defaults; and the 1 ms re-check of a plan. Run:
+// 50 x 150 mm box with the paper's planar check, the same box and 50 x 130 mm with our defaults;
+// and the 1 ms re-check of a plan. Run:
 //   clearstep_bench --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 #include <clearstep/planner/step_over_planner.h>
 

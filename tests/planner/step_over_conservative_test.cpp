@@ -102,12 +102,10 @@ TEST(StepOverConservative, ProjectedMeshCheckBoundsThe3DDistanceAndAcceptedPlans
 }
 
 TEST(StepOverConservative, OutlineOnlyPlanIsCaughtByTheMeshRecheck) {
-  // Metamorphic: the outline-only planner (the paper's test, with the waist above the stance
-  // sole as before) accepts the 50 x 150 mm box with a rolled rear shank whose mesh comes closer
-  // than the clearance (1.74 mm in 3D at t = 7.16 s); the mesh re-check must say so.
-  StepOverOptions o;
-  o.sagittal_meshes = false;
-  o.single_support_com_margin = 0.0;
+  // Metamorphic: the paper's method as written (outline-only check, the waist above the stance
+  // sole and at constant height) accepts the 50 x 150 mm box with a rear shank whose mesh comes
+  // closer than the clearance (1.74 mm in 3D at t = 7.16 s); the mesh re-check must say so.
+  const StepOverOptions o = test::paperOptions();
   const PlanResult r =
       planStepOver(Obstacle{0.05, 0.15, 1.0}, hrp2().model, hrp2().profile, hrp2().lookup, o);
   if (!r.feasible) GTEST_SKIP() << "outline-only planning is infeasible here: " << r.reason;

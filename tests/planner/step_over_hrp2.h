@@ -86,15 +86,17 @@ struct Hrp2Planning {
   }
 };
 
-/** The paper's method as written: the 2D check on the profile's planar sagittal outline only
- *  and the waist above the stance sole. Our defaults (projected leg meshes, CoM-based waist y)
- *  reject the 50 x 150 mm box on the bundled HRP-2 (the rolled rear shank's mesh comes within
- *  10 mm of the obstacle in Phase 3); these tests check the method's properties on the plan the
- *  method itself makes. tests/verify/test_verify_planned.cpp covers the defaults. */
+/** The paper's method as written: the 2D check on the profile's planar sagittal outline only,
+ *  the waist above the stance sole and at constant height in Phases 1 and 3. Its 50 x 150 mm
+ *  plan on the bundled HRP-2 passes the method's own checks but not the verifier (the rear shank
+ *  sweeps within 10 mm of the near top edge as the rear foot lifts); these tests check the
+ *  method's properties on the plan the method itself makes. tests/verify/test_verify_planned.cpp
+ *  covers the defaults. */
 inline StepOverOptions paperOptions() {
   StepOverOptions o;
   o.sagittal_meshes = false;
   o.single_support_com_margin = 0.0;
+  o.phase3_waist_lift = 0.0;
   return o;
 }
 

@@ -28,8 +28,8 @@ const test::Hrp2Planning& hrp2() {
   return *r;
 }
 
-/** The paper's method as written (test::paperOptions()): our defaults reject this box on the
- *  bundled HRP-2; tests/verify/test_verify_planned.cpp covers the defaults. */
+/** The paper's method as written (test::paperOptions()); tests/verify/test_verify_planned.cpp
+ *  plans and verifies the same box with our defaults. */
 using test::paperOptions;
 
 /** The 50 x 150 mm box planned once with paperOptions(). */

@@ -71,6 +71,35 @@ TEST(EqualRatioWaistTrajectory, UsesTheFootKnotsAndMovesInXOnly) {
   EXPECT_EQ(w.endTime(), 3.5);
 }
 
+TEST(EqualRatioWaistTrajectory, ZLiftRaisesThePointsAndLeavesXAndYAlone) {
+  const std::array<SagittalPose, 4> f{SagittalPose{0, 0.105, 0}, SagittalPose{0.10, 0.26, -0.1},
+                                      SagittalPose{0.42, 0.26, 0.15}, SagittalPose{0.45, 0.105, 0}};
+  const FootTrajectory foot = makeFootTrajectory(f, 0.5, 3.0);
+  const Eigen::Vector3d p1(0.0, -0.095, 0.59), p4(0.16, -0.095, 0.59);
+  const std::array<double, 4> lift{0.0, 0.06, 0.06, 0.06};  // the Phase 3 form
+  const WaistTrajectory flat = makeEqualRatioWaistTrajectory(p1, p4, foot);
+  const WaistTrajectory w = makeEqualRatioWaistTrajectory(p1, p4, foot, lift);
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_NEAR(w.control_points[i].z(), 0.59 + lift[i], 1e-15);
+    EXPECT_NEAR(w.at(foot.knots[i]).z(), 0.59 + lift[i], 1e-12);
+  }
+  double z_prev = 0.59;
+  for (int i = 0; i <= 300; ++i) {
+    const double t = 0.5 + 3.0 * i / 300.0;
+    // Oracle: the flat trajectory's x and y; z stays within [0.59, 0.59 + lift] up to the
+    // fit's overshoot and never falls below the waist line.
+    EXPECT_NEAR(w.at(t).x(), flat.at(t).x(), 1e-14);
+    EXPECT_NEAR(w.at(t).y(), flat.at(t).y(), 1e-14);
+    EXPECT_GE(w.at(t).z(), 0.59 - 1e-12);
+    z_prev = std::max(z_prev, w.at(t).z());
+  }
+  EXPECT_GT(z_prev, 0.59 + 0.05);
+  EXPECT_NEAR(w.at(0.5, 1).norm(), 0, 1e-9);
+  EXPECT_NEAR(w.at(3.5, 1).norm(), 0, 1e-9);
+  EXPECT_THROW(makeEqualRatioWaistTrajectory(p1, p4, foot, {0.0, NAN, 0.0, 0.0}),
+               std::invalid_argument);
+}
+
 /** The 10 conditions of the two-quartic curve. */
 void expectTenConditions(const PiecewisePolynomial& f, const std::array<double, 3>& c,
                          const std::array<double, 3>& t, double tol) {

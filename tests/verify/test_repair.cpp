@@ -79,7 +79,11 @@ TEST(Repair, AnObstacleAboveHMaxEndsAtTheFirstAttemptWithThePlannersReason) {
 
 // Disabled, a known open problem: on the bundled HRP-2 the plans the verifier rejects fail at the
 // rear (stance / last-swinging) shank, which a shorter step or a lower waist moves towards the
-// obstacle (eq. (3)); repair() then ends with "no change left" instead of a certified plan.
+// obstacle (eq. (3)); repair() then ends with "no change left" instead of a certified plan. With
+// the Phase 3 waist lift (StepOverOptions::phase3_waist_lift) the 50 x 150 mm box plans and
+// certifies at eq. (2)'s step, but the +60 mm step below still ends: attempt 1 s_l 464 mm, waist
+// 554 mm, unsafe (LLEG_LINK3 at t = 7.01 s); s_l 454 mm: no plan; waist 549 mm: no plan. A 50 x
+// 100 mm box certifies the +60 mm step as it is, so it cannot stand in.
 TEST(Repair, DISABLED_ATooLongStepIsShrunkUntilCertifiedAndEveryAttemptIsRecorded) {
   RepairOptions o = quickOptions();
   // Deliberately too long: 60 mm beyond eq. (2), and the planner's own 2D check reduced to the

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <iostream>
 
 namespace clearstep {
@@ -46,10 +47,32 @@ TEST(VerifyPlanned, Box50x130PlannedWithDefaultsIsCertifiedSafe) {
   for (const PairResult& p : v.pairs) EXPECT_GE(p.min_distance, p.margin) << p.a << " / " << p.b;
 }
 
-// The contract for the paper's boxes: whatever the planner accepts, verify() certifies.
-TEST(VerifyPlanned, AcceptedBox50x150IsCertifiedSafe) {
-  expectCertified(Obstacle{0.05, 0.15, 1.0});
+// The paper's experiment, planned and verified with every default (the verifier's sampled checks
+// at its default 1 ms too): certified safe, and the report lists every pair's clearance.
+TEST(VerifyPlanned, DefaultBox50x150IsPlannedAndCertifiedSafeWithPerPairClearances) {
+  const PlanResult r =
+      planStepOver(Obstacle{0.05, 0.15, 1.0}, hrp2().model, hrp2().profile, hrp2().lookup);
+  ASSERT_TRUE(r.feasible) << r.reason;
+  Scene scene;
+  scene.obstacles.push_back(obstacleBox(*r.plan->obstacle, *r.plan->obstacle_x));
+  const VerificationReport v = verify(*r.plan, hrp2().model, hrp2().profile, scene);
+  EXPECT_EQ(v.verdict, Verdict::CertifiedSafe) << v.summary;
+  EXPECT_DOUBLE_EQ(v.certified_fraction, 1.0);
+  EXPECT_TRUE(v.violations.empty());
+  ASSERT_FALSE(v.pairs.empty());
+  bool obstacle_pair = false;
+  for (const PairResult& p : v.pairs) {
+    EXPECT_GE(p.min_distance, p.margin) << p.a << " / " << p.b;
+    EXPECT_TRUE(std::isfinite(p.min_distance)) << p.a << " / " << p.b;
+    EXPECT_DOUBLE_EQ(p.certified_fraction, 1.0) << p.a << " / " << p.b;
+    obstacle_pair = obstacle_pair || p.b == "obstacle" || p.a == "obstacle";
+  }
+  EXPECT_TRUE(obstacle_pair);
+  std::cout << "[ 50 x 150 defaults ] s_l " << r.plan->parameters->step_length * 1000 << " mm, waist "
+            << r.summary.waist_height * 1000 << " mm: " << toString(v.verdict) << "\n";
 }
+
+// The contract for the paper's boxes: whatever the planner accepts, verify() certifies.
 TEST(VerifyPlanned, AcceptedBox50x200IsCertifiedSafe) {
   expectCertified(Obstacle{0.05, 0.20, 1.0});
 }

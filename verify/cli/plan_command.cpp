@@ -221,6 +221,14 @@ void addPlannerOptions(CLI::App& cmd, PlannerArgs& a, bool with_obstacle) {
                  "Steps 10/11: start from this waist height instead of eq. (5)'s, m (still "
                  "lowered when a leg cannot reach)")
       ->check(CLI::PositiveNumber);
+  cmd.add_option("--phase1-waist-lift", o.phase1_waist_lift,
+                 "Step 10: the waist starts Phase 1 this much higher and comes down to the waist "
+                 "line at p4 (p1..p3 above it), m")
+      ->capture_default_str();
+  cmd.add_option("--phase3-waist-lift", o.phase3_waist_lift,
+                 "Step 10: the waist rises this much in Phase 3 as the rear foot lifts (p'2..p'4 "
+                 "above the waist line), m")
+      ->capture_default_str();
   cmd.add_option("--waist-travel", o.waist_travel_scale,
                  "Step 10: share of eq. (5)'s waist travel in Phases 1 and 3 (0..1)")
       ->capture_default_str();

@@ -233,6 +233,18 @@ struct StepOverOptions {
    *  0 switches it off. */
   double swing_raise_step = 0.005;
   double swing_max_raise = 0.02;  ///< m, see swing_raise_step
+  /** Step 10 **decision**: in Phase 3 the waist rises by this much while the rear foot lifts --
+   *  p'2, p'3 and p'4 this far above the waist line, p'1 on it -- and the final double support
+   *  starts from there. Lifting the hip lifts the rear knee, which otherwise sweeps low over the
+   *  obstacle's near top edge as the rear foot leaves the floor behind the waist. m, 0: the
+   *  constant-height waist of the method. The default: on the bundled HRP-2 the 50 x 150 mm box
+   *  plans and certifies with 0.05 to 0.08 (0.02 leaves the rear shank 6.8 mm from the box in
+   *  3D, 0.10 finds no plan); 0.06 is inside that range. */
+  double phase3_waist_lift = 0.06;
+  /** The mirror for Phase 1, **decision**: p1, p2 and p3 this far above the waist line, p4 on
+   *  it (the initial double support ends there). A higher waist straightens the stance (rear)
+   *  leg, whose knee otherwise leans over the obstacle's near top edge. m, 0: off. */
+  double phase1_waist_lift = 0.0;
   /** Step 12 **decision**: add the knee-ankle segment to the shank outline (the profile's shank
    *  polygon ends above the ankle and would let an obstacle corner through the gap). */
   bool close_shank_gap = true;

@@ -57,6 +57,13 @@ std::array<Eigen::Vector3d, 4> equalRatioWaistPoints(const Eigen::Vector3d& p1,
  *  fails (see fitQuarticCubicQuartic()). */
 WaistTrajectory makeEqualRatioWaistTrajectory(const Eigen::Vector3d& p1, const Eigen::Vector3d& p4,
                                               const FootTrajectory& foot);
+/** The same with the four points' z raised by `z_lift` (m, one per point, any sign): the
+ *  single-support waist that rises while the swing foot rises (StepOverOptions::
+ *  phase3_waist_lift). @throws as makeEqualRatioWaistTrajectory(), and std::invalid_argument
+ *  when a lift is not finite. */
+WaistTrajectory makeEqualRatioWaistTrajectory(const Eigen::Vector3d& p1, const Eigen::Vector3d& p4,
+                                              const FootTrajectory& foot,
+                                              const std::array<double, 4>& z_lift);
 
 /** One coordinate through three values c0, c_mid, c1 (any unit) at knots t0 < t_mid < t1 (s):
  *  two quartics meeting the 10 conditions -- the value at both ends of each piece (4), C1 and
