@@ -68,8 +68,9 @@ TEST(VerifyPlanned, DefaultBox50x150IsPlannedAndCertifiedSafeWithPerPairClearanc
     obstacle_pair = obstacle_pair || p.b == "obstacle" || p.a == "obstacle";
   }
   EXPECT_TRUE(obstacle_pair);
-  std::cout << "[ 50 x 150 defaults ] s_l " << r.plan->parameters->step_length * 1000 << " mm, waist "
-            << r.summary.waist_height * 1000 << " mm: " << toString(v.verdict) << "\n";
+  std::cout << "[ 50 x 150 defaults ] s_l " << r.plan->parameters->step_length * 1000
+            << " mm, waist " << r.summary.waist_height * 1000 << " mm: " << toString(v.verdict)
+            << "\n";
 }
 
 // The contract for the paper's boxes: whatever the planner accepts, verify() certifies.
