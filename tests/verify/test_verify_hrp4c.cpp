@@ -64,13 +64,11 @@ double handReach(double amplitude) {
   return reach;
 }
 
-// Disabled, a known open problem: standing in our HRP-4C profile's posture the verifier finds
-// 27 intersecting link pairs that the profile does not exclude: joint neighbours two links apart
-// whose CAD meshes nest (BODY/CHEST_R_LINK, R_HIP_P_LINK/R_HIP_Y_LINK, R_ANKLE_R_LINK/
-// R_KNEE_P_LINK, ...), face parts (EYELID_P_LINK/EYE_P_LINK, ...), and the hanging arms against
-// the body (BODY/L_ELBOW_P_LINK, BODY/R_SHOULDER_Y_LINK). The profile needs those nesting pairs
-// excluded with their reasons and a standing arm posture clear of the body.
-TEST(VerifyHrp4c, DISABLED_StandingAndArmSwingAgainstTheSameBox) {
+// Needs the profile's self-collision exclusions (the joint housings that nest by construction, the
+// face parts; each with its reason in hrp4c_profile.json) and its standing arm posture (shoulders
+// rolled out 10 deg, elbows bent 30 deg), with which the hanging arms clear the body: standing
+// is certified with every other link pair checked.
+TEST(VerifyHrp4c, StandingAndArmSwingAgainstTheSameBox) {
   CLEARSTEP_REQUIRE_SHARED_MODELS();
   const RobotModel& m = hrp4c().model;
   // The shoulder's forward direction: the sign that moves the hand forward.
@@ -121,19 +119,29 @@ TEST(VerifyHrp4c, ABoxThroughTheFootIsUnsafeAndNamesTheFoot) {
   EXPECT_TRUE(foot);
 }
 
-// Disabled for the same reason as the standing test above (the self-collisions come first).
-TEST(VerifyHrp4c, DISABLED_AJointOneDegreePastItsLimitForFiveMsIsUnsafeAndNamed) {
+// The head's yaw joint goes 1 deg past its upper limit for 63 ms along a smooth (C2) bump that
+// respects its 4.04 rad/s velocity limit (peak 0.77 rad/s) and keeps the head's acceleration low
+// (54 rad/s^2; a faster bump swings the head's CoM sideways hard enough to push the ZMP out of
+// the feet), so that the limit excursion is the plan's only fault: it must be the only violation,
+// named, at the peak, by the right amount.
+TEST(VerifyHrp4c, AJointOneDegreePastItsLimitFor63MsIsUnsafeAndNamed) {
   CLEARSTEP_REQUIRE_SHARED_MODELS();
   const RobotModel& m = hrp4c().model;
   const int qi = m.qIndex("NECK_Y");  // head yaw, upper limit 70 deg: nothing else moves
-  const double upper = m.joints()[static_cast<std::size_t>(m.jointOfQ(qi))].limits.upper;
+  const JointLimits& limits = m.joints()[static_cast<std::size_t>(m.jointOfQ(qi))].limits;
+  const double upper = limits.upper;
   const Eigen::VectorXd stand = standingConfiguration(hrp4c().profile, m);
   const Eigen::Isometry3d X_WB = standingBasePose(m, hrp4c().profile);
-  // Held 0.05 rad below the limit, a parabola to 1 deg past it, back below 5 ms later.
-  const double a = test::deg(1.0) / (0.0025 * 0.0025);
+  // Held `below` under the limit, q = upper - below + (below + over) (1 - u^2)^3 with
+  // u = (t - 0.5) / half for |u| < 1: past the limit while (1 - u^2)^3 > below / (below + over),
+  // i.e. |t - 0.5| < 31 ms; |dq/dt| <= 1.72 (below + over) / half, |d2q/dt2| <= 6 (below + over)
+  // / half^2.
+  const double below = 0.005, over = test::deg(1.0), half = 0.05;
+  ASSERT_LT(1.72 * (below + over) / half, 0.25 * limits.velocity);
   const Plan plan = test::planFromFunction(m, test::linspace(0, 1, 401), [&](double t) {
     Eigen::VectorXd q = stand;
-    q[qi] = std::max(upper - 0.05, upper + test::deg(1.0) - a * (t - 0.5) * (t - 0.5));
+    const double u = (t - 0.5) / half, w = std::abs(u) < 1 ? 1 - u * u : 0.0;
+    q[qi] = upper - below + (below + over) * w * w * w;
     return test::FixturePose{X_WB, q};
   });
   const VerificationReport r = verify(plan, m, hrp4c().profile, boxAt(0.6, 0.05, 0.1));
@@ -144,7 +152,7 @@ TEST(VerifyHrp4c, DISABLED_AJointOneDegreePastItsLimitForFiveMsIsUnsafeAndNamed)
     if (v.kind == CheckKind::JointPosition && v.a == "NECK_Y") {
       named = true;
       EXPECT_NEAR(v.t, 0.5, 0.003);
-      EXPECT_GT(v.amount, test::deg(0.5));
+      EXPECT_NEAR(v.amount, over, test::deg(0.02));
     }
   }
   EXPECT_TRUE(named) << r.summary;
