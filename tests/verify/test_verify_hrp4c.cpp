@@ -1,18 +1,27 @@
 // verify() on a robot clearstep did not generate: the HRP-4C model in ../shared/models with the
 // profile we derived for it (meshes/hrp4c). Standing clear of a box is certified; the same box
 // becomes unsafe when the right arm swings into it (metamorphic pair); a box through a foot and a
-// knee past its limit are caught and named.
+// knee past its limit are caught and named; the planner's step over a 50 x 50 mm box is certified,
+// and the same plan over a box raised just past the swing foot's clearance is unsafe and names
+// the foot and the time.
 #include "../geometry/test_support.h"
 #include "plan_fixtures.h"
 
+#include <clearstep/geometry/kinematics.h>
 #include <clearstep/geometry/model_summary.h>
 #include <clearstep/geometry/robot_loader.h>
+#include <clearstep/planner/feasibility.h>
+#include <clearstep/planner/feasibility_lookup.h>
+#include <clearstep/planner/step_over_planner.h>
 #include <clearstep/verify/verify.h>
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
+#include <string>
 
 namespace clearstep {
 namespace {
@@ -156,6 +165,127 @@ TEST(VerifyHrp4c, AJointOneDegreePastItsLimitFor63MsIsUnsafeAndNamed) {
     }
   }
   EXPECT_TRUE(named) << r.summary;
+}
+
+/** The planner's step over a 50 x 50 mm box on HRP-4C with the committed feasibility table
+ *  (meshes/hrp4c/feasibility.json), planned once. Planner defaults except the starting waist
+ *  height: from eq. (5)'s 0.674 m the swing leg leaves its joint limits in Phase 1 (R_HIP_P
+ *  below -1.3439 rad) and shrinking the step cannot help (the step is already the shortest the
+ *  margins allow); from 0.71 m the planner lowers the waist to 0.705 m (the left knee's 15 deg
+ *  minimum flexion) and the plan passes its own checks. */
+const PlanResult& plannedStepOver() {
+  static const PlanResult result = [] {
+    const FeasibilityLookup lookup = feasibilityLookup(
+        readFeasibilityTable(std::string(CLEARSTEP_MESHES_DIR) + "/hrp4c/feasibility.json"));
+    StepOverOptions o;
+    o.initial_waist_height = 0.71;
+    return planStepOver(Obstacle{0.05, 0.05, 1.0}, hrp4c().model, hrp4c().profile, lookup, o);
+  }();
+  return result;
+}
+
+VerificationReport verifyPlanned(const Plan& plan, const Obstacle& box) {
+  Scene scene;
+  scene.obstacles.push_back(obstacleBox(box, *plan.obstacle_x));
+  VerifyOptions o;  // default margins: obstacle 10 mm, self 5 mm
+  // Sampled checks at 10 ms as in test_verify_planned.cpp; the collision check is continuous.
+  o.sample_period_s = 0.01;
+  return verify(plan, hrp4c().model, hrp4c().profile, scene, o);
+}
+
+/** The plan's state at t as a model configuration. */
+Eigen::VectorXd modelConfiguration(const Plan& plan, const PlanState& s) {
+  const RobotModel& m = hrp4c().model;
+  Eigen::VectorXd q = m.zeroConfiguration();
+  for (std::size_t i = 0; i < plan.jointNames().size(); ++i)
+    q[m.qIndex(plan.jointNames()[i])] = s.q[static_cast<Eigen::Index>(i)];
+  return q;
+}
+
+/** Lowest height of a right-foot mesh vertex while it is above the box (x inside [x_o, x_o + w]),
+ *  sampled every 1 ms, and when: an independent measure of the swing foot's vertical clearance
+ *  (the plan's interpolation and FK only; no distance code). */
+std::pair<double, double> rightFootLowestOverTheBox(const Plan& plan, const Obstacle& box) {
+  const RobotModel& m = hrp4c().model;
+  const int foot = m.linkIndex(hrp4c().profile.right_leg.foot_link);
+  const double x0 = *plan.obstacle_x, x1 = x0 + box.depth;
+  double lowest = std::numeric_limits<double>::infinity(), when = -1;
+  for (double t = plan.startTime(); t <= plan.endTime(); t += 0.001) {
+    const PlanState s = plan.state(t);
+    const auto X = forwardKinematics(m, s.X_WB, modelConfiguration(plan, s));
+    for (const LinkGeometry& g : m.links()[static_cast<std::size_t>(foot)].collision)
+      for (const Eigen::Vector3d& v : g.mesh->vertices) {
+        const Eigen::Vector3d p = X[static_cast<std::size_t>(foot)] * g.X_LG * v;
+        if (p.x() > x0 && p.x() < x1 && p.z() < lowest) lowest = p.z(), when = t;
+      }
+  }
+  return {lowest, when};
+}
+
+TEST(VerifyHrp4c, PlannedStepOverABox50x50IsCertifiedSafe) {
+  CLEARSTEP_REQUIRE_SHARED_MODELS();
+  const PlanResult& r = plannedStepOver();
+  ASSERT_TRUE(r.feasible) << r.reason;
+  const Plan& plan = *r.plan;
+  ASSERT_TRUE(plan.obstacle.has_value() && plan.obstacle_x.has_value());
+  // It is a step over: both feet start before the near face and end beyond the far face.
+  const RobotModel& m = hrp4c().model;
+  for (const LegProfile* leg : {&hrp4c().profile.right_leg, &hrp4c().profile.left_leg}) {
+    const int foot = m.linkIndex(leg->foot_link);
+    const auto ankleX = [&](double t) {
+      const PlanState s = plan.state(t);
+      return forwardKinematics(m, s.X_WB,
+                               modelConfiguration(plan, s))[static_cast<std::size_t>(foot)]
+          .translation()
+          .x();
+    };
+    EXPECT_LT(ankleX(plan.startTime()) + hrp4c().profile.toe_length, *plan.obstacle_x) << leg->name;
+    EXPECT_GT(ankleX(plan.endTime()) - hrp4c().profile.heel_length,
+              *plan.obstacle_x + plan.obstacle->depth)
+        << leg->name;
+  }
+  const VerificationReport v = verifyPlanned(plan, *plan.obstacle);
+  std::string found;
+  for (const Violation& x : v.violations)
+    found += " " + x.a + "/" + x.b + "@" + std::to_string(x.t);
+  EXPECT_EQ(v.verdict, Verdict::CertifiedSafe) << v.summary << ":" << found;
+  EXPECT_DOUBLE_EQ(v.certified_fraction, 1.0);
+  EXPECT_GT(v.pairs.size(), 900u);  // whole body: obstacle, floor and self pairs
+  for (const PairResult& p : v.pairs) EXPECT_GE(p.min_distance, p.margin) << p.a << " / " << p.b;
+}
+
+// Metamorphic: the same plan over a box raised until a right-foot vertex is 5 mm inside it (by
+// the plan's own FK, sampled) must be unsafe, with the swing foot named, during Phase 1, no later
+// than the instant of that vertex.
+TEST(VerifyHrp4c, PlannedStepOverABoxRaisedPastTheSwingFootIsUnsafeAndNamesTheFoot) {
+  CLEARSTEP_REQUIRE_SHARED_MODELS();
+  const PlanResult& r = plannedStepOver();
+  ASSERT_TRUE(r.feasible) << r.reason;
+  const Plan& plan = *r.plan;
+  const auto [lowest, when] = rightFootLowestOverTheBox(plan, *plan.obstacle);
+  const double clearance = lowest - plan.obstacle->height;
+  ASSERT_GT(clearance, 0.01) << "the plan clears the box by its 10 mm margin at least";
+  ASSERT_LT(clearance, 0.2);
+  const SupportInterval& phase1 = plan.support()[plan.supportIndexAt(when)];
+  ASSERT_EQ(phase1.support, Support::Left) << phase1.phase;  // the right foot is swinging
+
+  Obstacle raised = *plan.obstacle;
+  raised.height += clearance + 0.005;
+  const VerificationReport v = verifyPlanned(plan, raised);
+  ASSERT_EQ(v.verdict, Verdict::Unsafe) << v.summary;
+  ASSERT_TRUE(v.first_violation.has_value());
+  EXPECT_EQ(v.first_violation->kind, CheckKind::Obstacle);
+  EXPECT_EQ(v.first_violation->a.rfind("R_", 0), 0u) << v.first_violation->a;  // right leg
+  // The stretch that contains the sampled vertex begins (first contact) no later than it, and
+  // goes into the box; other stretches of the foot within the 10 mm margin may follow.
+  bool foot = false;
+  std::string stretches;
+  for (const Violation& x : v.violations)
+    if (x.kind == CheckKind::Obstacle && x.a == hrp4c().profile.right_leg.foot_link) {
+      stretches += " t=" + std::to_string(x.t) + " d=" + std::to_string(x.signed_distance);
+      foot |= x.t >= phase1.t_begin && x.t <= when + 1e-9 && x.signed_distance <= 0.0;
+    }
+  EXPECT_TRUE(foot) << "lowest vertex at t = " << when << " s; foot stretches:" << stretches;
 }
 
 }  // namespace
