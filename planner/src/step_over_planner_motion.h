@@ -122,7 +122,7 @@ struct SwingInputs {
   Eigen::Vector3d waist_start, waist_end;  ///< p1 and p4 (or p'1 and p'4), m
   double t_start = 0, duration = 0;        ///< s
   double x_o = 0, s_l = 0, r_h = 0;
-  InteriorPointOptions interior;  ///< step 8 margins of this foot (options + any swing raise)
+  InteriorPointOptions interior;       ///< step 8 margins of this foot (options + any swing raise)
   std::array<double, 4> waist_lift{};  ///< m, added to the z of the waist's four points
 };
 
