@@ -19,6 +19,9 @@ using detail::Failure;
 using detail::fmt;
 
 constexpr double kPi = 3.14159265358979323846;
+/** Step 10 decision: how much the Phase 3 waist lift comes down per retry when it stretches a
+ *  leg (StepOverOptions::phase3_waist_lift), m. */
+constexpr double kPhase3LiftStep = 0.02;
 
 [[noreturn]] void bad(const std::string& field, double value, const std::string& rule) {
   throw std::invalid_argument("validateStepOverOptions(): " + field + " = " + detail::num(value) +
@@ -243,6 +246,8 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
     s_l = s_min;
   }
   std::array<double, 2> swing_raise = {0.0, 0.0};  // front, rear (swing_raise_step)
+  // StepOverOptions::phase3_waist_lift, lowered in steps when it stretches a Phase 3 leg.
+  double lift3 = o.phase3_waist_lift;
   double raise_s_l = s_l;                          // the step length the raises belong to
   std::string last_failure;
   for (;;) {
@@ -331,7 +336,7 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
     in1.interior.delta_z_far += swing_raise[0];
     in3.interior.delta_z += swing_raise[1];
     in1.waist_lift = {o.phase1_waist_lift, o.phase1_waist_lift, o.phase1_waist_lift, 0.0};
-    in3.waist_lift = {0.0, o.phase3_waist_lift, o.phase3_waist_lift, o.phase3_waist_lift};
+    in3.waist_lift = {0.0, lift3, lift3, lift3};
     in3.interior.delta_z_far += swing_raise[1];
     const std::string raise_text = swing_raise[0] > 0 || swing_raise[1] > 0
                                        ? ", swing raise front " + fmt(swing_raise[0]) +
@@ -357,7 +362,7 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
                                                           T.phase2_start, o.durations.phase2, o.p0);
     motion.waist[detail::kPhase3] = rear.waist;
     const Eigen::Vector3d p_end = p_stand + Eigen::Vector3d(s_l, 0.0, 0.0);
-    const Eigen::Vector3d p4p_lifted = p4p + Eigen::Vector3d(0.0, 0.0, o.phase3_waist_lift);
+    const Eigen::Vector3d p4p_lifted = p4p + Eigen::Vector3d(0.0, 0.0, lift3);
     motion.waist[detail::kSettle] =
         makeP0WaistTrajectory(p4p_lifted, raisedMidpoint(p4p_lifted, p_end, 0.0), p_end,
                               T.settle_start, o.durations.settle);
@@ -408,6 +413,17 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
     }
     if (f) {
       last_failure = f.message;
+      // Step 10 decision (StepOverOptions::phase3_waist_lift): a leg that cannot reach or whose
+      // knee straightens past the bound in Phase 3 or the final double support takes a smaller
+      // lift first (kPhase3LiftStep at a time, down to none) before the step is shrunk.
+      if ((f.kind == FailKind::Knee || f.kind == FailKind::Ik) && lift3 > 0 &&
+          (f.part == detail::kPhase3 || f.part == detail::kSettle)) {
+        const double lower = std::max(0.0, lift3 - kPhase3LiftStep);
+        log.push_back({tried + raise_text + ", Phase 3 waist lift " + fmt(lift3) + " m", f.message,
+                       "step 10: Phase 3 waist lift " + fmt(lift3) + " -> " + fmt(lower) + " m"});
+        lift3 = lower;
+        continue;
+      }
       // Step 12 decision (StepOverOptions::swing_raise_step): a collision of the swing leg of
       // Phase 1 or 3 raises that foot's delta_z and delta'_z before the step is shrunk.
       const bool front_swing = f.part == detail::kPhase1 && f.where.rfind(front_leg.name, 0) == 0;
