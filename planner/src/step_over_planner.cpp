@@ -248,7 +248,7 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
   std::array<double, 2> swing_raise = {0.0, 0.0};  // front, rear (swing_raise_step)
   // StepOverOptions::phase3_waist_lift, lowered in steps when it stretches a Phase 3 leg.
   double lift3 = o.phase3_waist_lift;
-  double raise_s_l = s_l;                          // the step length the raises belong to
+  double raise_s_l = s_l;  // the step length the raises belong to
   std::string last_failure;
   for (;;) {
     if (s_l != raise_s_l) {
