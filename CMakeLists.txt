@@ -32,6 +32,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(assimp REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(CGAL REQUIRED)
+find_package(Qhull REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 

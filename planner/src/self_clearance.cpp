@@ -9,6 +9,7 @@
 #include "step_over_planner_internal.h"
 
 #include <clearstep/geometry/kinematics.h>
+#include <clearstep/geometry/mesh.h>
 
 #include <algorithm>
 #include <cmath>
@@ -18,14 +19,39 @@ namespace clearstep::detail {
 
 namespace {
 
+/** The separating-axis gap min_a u.a - max_b u.b along the unit direction u: a lower bound of
+ *  the hulls' distance for any u. */
+double axisGap(const std::vector<Eigen::Vector3d>& A, const std::vector<Eigen::Vector3d>& B,
+               const Eigen::Vector3d& u) {
+  double amin = std::numeric_limits<double>::infinity(), bmax = -amin;
+  for (const auto& a : A) amin = std::min(amin, u.dot(a));
+  for (const auto& b : B) bmax = std::max(bmax, u.dot(b));
+  return amin - bmax;
+}
+
 /** Separating-axis lower bound between the posed vertex sets, refined until it reaches `enough`
- *  or the gap to the upper bound is below `tolerance`. */
+ *  or the gap to the upper bound is below `tolerance`. `u_io`: the direction that settled this
+ *  pair at the previous, nearby pose (zero: none); tried first, and it receives the last
+ *  direction. Any direction gives a valid bound. */
 double hullLowerBound(const std::vector<Eigen::Vector3d>& A, const std::vector<Eigen::Vector3d>& B,
-                      double enough, double tolerance) {
+                      double enough, double tolerance, Eigen::Vector3d& u_io) {
+  if (u_io.squaredNorm() > 0) {
+    const double gap = axisGap(A, B, u_io);
+    if (gap >= enough) return gap;
+  }
+  // Gilbert's iteration from the centroids' difference (a point of the Minkowski difference's
+  // hull, so |z| stays an upper bound of the distance).
   Eigen::Vector3d ca = Eigen::Vector3d::Zero(), cb = Eigen::Vector3d::Zero();
   for (const auto& a : A) ca += a;
   for (const auto& b : B) cb += b;
   Eigen::Vector3d z = ca / static_cast<double>(A.size()) - cb / static_cast<double>(B.size());
+  struct Store {
+    Eigen::Vector3d& out;
+    const Eigen::Vector3d& z;
+    ~Store() {
+      if (z.norm() > 1e-12) out = z.normalized();
+    }
+  } store{u_io, z};
   double best = 0.0;
   for (int it = 0; it < 200; ++it) {
     const double nz = z.norm();
@@ -75,6 +101,13 @@ SelfClearance makeSelfClearance(const RobotModel& model, const RobotProfile& pro
     for (const LinkGeometry& g : link.collision)
       for (const Eigen::Vector3d& v : g.mesh->vertices) b.p_L.push_back(g.X_LG * v);
     if (b.p_L.empty()) continue;
+    // Only the hull's vertices matter to the bound (the same hull): often far fewer.
+    TriangleMesh hull = clearstep::convexHull(b.p_L);
+    if (!hull.vertices.empty()) b.p_L = std::move(hull.vertices);
+    Eigen::AlignedBox3d box;
+    for (const Eigen::Vector3d& p : b.p_L) box.extend(p);
+    b.centre_L = box.center();
+    for (const Eigen::Vector3d& p : b.p_L) b.radius = std::max(b.radius, (p - b.centre_L).norm());
     body_of[l] = static_cast<int>(out.bodies.size());
     out.bodies.push_back(std::move(b));
   }
@@ -93,27 +126,35 @@ SelfClearance makeSelfClearance(const RobotModel& model, const RobotProfile& pro
 }
 
 double selfClearance(const RobotModel& model, const SelfClearance& sc,
-                     const std::vector<Eigen::Isometry3d>& X_WL, double enough, std::string* pair) {
+                     const std::vector<Eigen::Isometry3d>& X_WL, double enough, std::string* pair,
+                     std::vector<Eigen::Vector3d>* warm) {
+  if (warm && warm->size() != sc.pairs.size())
+    warm->assign(sc.pairs.size(), Eigen::Vector3d::Zero());
+  Eigen::Vector3d cold = Eigen::Vector3d::Zero();
+  // The bounding spheres first; a body's vertices are posed only for a pair they do not settle.
   std::vector<std::vector<Eigen::Vector3d>> posed(sc.bodies.size());
-  std::vector<Eigen::Vector3d> centre(sc.bodies.size());
-  std::vector<double> radius(sc.bodies.size());
-  for (std::size_t i = 0; i < sc.bodies.size(); ++i) {
-    const auto& b = sc.bodies[i];
-    const Eigen::Isometry3d& X = X_WL[static_cast<std::size_t>(b.link)];
-    posed[i].resize(b.p_L.size());
-    Eigen::AlignedBox3d box;
-    for (std::size_t k = 0; k < b.p_L.size(); ++k) box.extend(posed[i][k] = X * b.p_L[k]);
-    centre[i] = box.center();
-    double r = 0;
-    for (const auto& p : posed[i]) r = std::max(r, (p - centre[i]).norm());
-    radius[i] = r;
-  }
+  auto posedVertices = [&](std::size_t i) -> const std::vector<Eigen::Vector3d>& {
+    if (posed[i].empty()) {
+      const auto& b = sc.bodies[i];
+      const Eigen::Isometry3d& X = X_WL[static_cast<std::size_t>(b.link)];
+      posed[i].resize(b.p_L.size());
+      for (std::size_t k = 0; k < b.p_L.size(); ++k) posed[i][k] = X * b.p_L[k];
+    }
+    return posed[i];
+  };
   double best = std::numeric_limits<double>::infinity();
-  for (const auto& [a, b] : sc.pairs) {
-    const auto ia = static_cast<std::size_t>(a), ib = static_cast<std::size_t>(b);
-    const double spheres = (centre[ia] - centre[ib]).norm() - radius[ia] - radius[ib];
+  for (std::size_t k = 0; k < sc.pairs.size(); ++k) {
+    const auto ia = static_cast<std::size_t>(sc.pairs[k].first),
+               ib = static_cast<std::size_t>(sc.pairs[k].second);
+    const SelfClearance::Body& A = sc.bodies[ia];
+    const SelfClearance::Body& B = sc.bodies[ib];
+    const double spheres = (X_WL[static_cast<std::size_t>(A.link)] * A.centre_L -
+                            X_WL[static_cast<std::size_t>(B.link)] * B.centre_L)
+                               .norm() -
+                           A.radius - B.radius;
     if (spheres >= enough) continue;  // a lower bound already large enough
-    const double d = hullLowerBound(posed[ia], posed[ib], enough, 1e-4);
+    Eigen::Vector3d& z = warm ? (*warm)[k] : (cold = Eigen::Vector3d::Zero());
+    const double d = hullLowerBound(posedVertices(ia), posedVertices(ib), enough, 1e-4, z);
     if (d < best) {
       best = d;
       if (pair)

@@ -474,13 +474,16 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
       for (const auto& [leg, st] :
            {std::pair<const detail::LegData*, const detail::LegState*>{&front_leg, &s.front},
             {&rear_leg, &s.rear}}) {
-        S.min_sagittal_clearance = std::min(
-            S.min_sagittal_clearance, detail::legRectDistance(st->posed, bare, o.close_shank_gap));
+        // Minima: a sample whose lower bound is no smaller than the current minimum cannot
+        // change it.
+        if (detail::legBoxRectDistance(st->posed, bare) < S.min_sagittal_clearance)
+          S.min_sagittal_clearance =
+              std::min(S.min_sagittal_clearance,
+                       detail::legRectDistance(st->posed, bare, o.close_shank_gap));
         if (o.sagittal_meshes)
-          S.min_mesh_clearance =
-              std::min(S.min_mesh_clearance,
-                       detail::legMeshRectDistance(*leg, st->posed.X_WM, bare,
-                                                   std::numeric_limits<double>::infinity()));
+          S.min_mesh_clearance = std::min(
+              S.min_mesh_clearance,
+              detail::legMeshRectDistance(*leg, st->posed.X_WM, bare, S.min_mesh_clearance));
         S.min_knee_flexion = std::min(S.min_knee_flexion, st->q[detail::kKnee]);
         for (std::size_t k = 0; k < 6; ++k)
           if (leg->speed[k] > 0)

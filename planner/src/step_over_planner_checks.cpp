@@ -82,13 +82,16 @@ StepOverChecks checkStepOverPlan(const Plan& plan, const RobotModel& model,
       const std::string hit =
           detail::legHitsObstacle(posed, bare, o.sagittal_clearance, o.close_shank_gap);
       if (!hit.empty()) record(out, t, "sagittal", leg->name + " " + hit, 0.0);
-      out.min_sagittal_clearance = std::min(
-          out.min_sagittal_clearance, detail::legRectDistance(posed, bare, o.close_shank_gap));
+      if (detail::legBoxRectDistance(posed, bare) < out.min_sagittal_clearance)
+        out.min_sagittal_clearance = std::min(
+            out.min_sagittal_clearance, detail::legRectDistance(posed, bare, o.close_shank_gap));
       if (o.sagittal_meshes) {
         detail::poseLegMeshes(*leg, X_WL, posed.X_WM);
         std::string mesh_part;
+        // Exact below the cutoff: enough for the minimum and for the record below.
         const double d = detail::legMeshRectDistance(
-            *leg, posed.X_WM, bare, std::numeric_limits<double>::infinity(), &mesh_part);
+            *leg, posed.X_WM, bare, std::max(out.min_mesh_clearance, o.sagittal_clearance),
+            &mesh_part);
         out.min_mesh_clearance = std::min(out.min_mesh_clearance, d);
         if (d < o.sagittal_clearance)
           record(out, t, "sagittal", leg->name + " " + mesh_part + " (mesh)", d);

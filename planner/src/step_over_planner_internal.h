@@ -147,6 +147,9 @@ std::string legHitsObstacle(const PosedLeg& leg, const Rect2& rect, double clear
 
 /** Euclidean distance between the posed leg and the rectangle in x-z (0 when they meet), m. */
 double legRectDistance(const PosedLeg& leg, const Rect2& rect, bool close_shank_gap);
+/** Distance between the bounding box of the posed leg's outline and the rectangle in x-z: a
+ *  lower bound of legRectDistance(), m. */
+double legBoxRectDistance(const PosedLeg& leg, const Rect2& rect);
 double pointRectDistance(const Point2& p, const Rect2& r);  ///< Euclidean, 0 inside
 double pointSegmentDistance(const Point2& p, const Point2& a, const Point2& b);
 /** Distance of a closed segment from the rectangle, assuming they are disjoint. */
@@ -176,6 +179,9 @@ struct SelfClearance {
   struct Body {
     int link = -1;
     std::vector<Eigen::Vector3d> p_L;  ///< collision mesh vertices in the link frame, m
+    /** A sphere holding every vertex: centre in the link frame and radius, m. */
+    Eigen::Vector3d centre_L = Eigen::Vector3d::Zero();
+    double radius = 0;
   };
   std::vector<Body> bodies;
   std::vector<std::pair<int, int>> pairs;  ///< indices into bodies
@@ -184,10 +190,12 @@ SelfClearance makeSelfClearance(const RobotModel& model, const RobotProfile& pro
                                 const std::vector<int>& moving_joints);
 /** The smallest lower bound of the pairs' distances at the link poses X_WL, m; a pair whose bound
  *  reaches `enough` is not refined further (the result is then only known to be >= enough).
- *  `pair` receives "LINK_A / LINK_B" of the smallest. */
+ *  `pair` receives "LINK_A / LINK_B" of the smallest. `warm` (one entry per pair, kept by the
+ *  caller across calls on a sequence of nearby poses) starts each pair's iteration where the
+ *  previous call ended; the result is a lower bound either way. */
 double selfClearance(const RobotModel& model, const SelfClearance& sc,
                      const std::vector<Eigen::Isometry3d>& X_WL, double enough,
-                     std::string* pair = nullptr);
+                     std::string* pair = nullptr, std::vector<Eigen::Vector3d>* warm = nullptr);
 
 /** Lowest z of the posed foot triangle, m. */
 double footLowestZ(const PosedLeg& leg);

@@ -587,11 +587,12 @@ BalancePass balancePass(const CheckContext& ctx, const Motion& m,
   if (o.self_clearance > 0) {
     const SelfClearance sc = makeSelfClearance(model, *robot.profile, joint_indices);
     std::vector<Eigen::Isometry3d> X_WL;
+    std::vector<Eigen::Vector3d> warm;  // each pair's iterate, carried from waypoint to waypoint
     for (std::size_t k = 0; k < n; ++k) {
       const Sample& s = samples[k];
       forwardKinematics(model, translation(s.p_WB), out.q[k], X_WL);
       std::string pair;
-      const double d = selfClearance(model, sc, X_WL, o.self_clearance, &pair);
+      const double d = selfClearance(model, sc, X_WL, o.self_clearance, &pair, &warm);
       out.min_self_clearance = std::min(out.min_self_clearance, d);
       if (d < o.self_clearance && !out.failure) {
         out.failure.kind = FailKind::SelfCollision;

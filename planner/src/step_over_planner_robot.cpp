@@ -95,6 +95,13 @@ Rect2 boundsOf(const Points& pts) {
   return b;
 }
 
+/** Distance between two axis-aligned boxes in x-z (0 when they overlap), m. */
+double rectRectDistance(const Rect2& b, const Rect2& r) {
+  const double dx = std::max({r.x_min - b.x_max, 0.0, b.x_min - r.x_max});
+  const double dz = std::max({r.z_min - b.z_max, 0.0, b.z_min - r.z_max});
+  return std::hypot(dx, dz);
+}
+
 template <class Points>
 bool boxesDisjoint(const Points& pts, const Rect2& r) {
   const Rect2 b = boundsOf(pts);
@@ -321,8 +328,21 @@ std::string partNearPoint(const PosedLeg& leg, const Point2& c, double clearance
 
 }  // namespace
 
+double legBoxRectDistance(const PosedLeg& leg, const Rect2& rect) {
+  Rect2 b = boundsOf(leg.thigh);
+  for (const Rect2& part : {boundsOf(leg.shank), boundsOf(leg.gap), boundsOf(leg.foot)}) {
+    b.x_min = std::min(b.x_min, part.x_min);
+    b.x_max = std::max(b.x_max, part.x_max);
+    b.z_min = std::min(b.z_min, part.z_min);
+    b.z_max = std::max(b.z_max, part.z_max);
+  }
+  return rectRectDistance(b, rect);
+}
+
 std::string legHitsObstacle(const PosedLeg& leg, const Rect2& rect, double clearance,
                             bool close_shank_gap) {
+  // Every outline point lies in the outline's bounding box: farther than the clearance, no hit.
+  if (legBoxRectDistance(leg, rect) > clearance) return {};
   if (clearance <= 0) return partHitsRect(leg, rect, close_shank_gap);
   Rect2 wide = rect, tall = rect;
   wide.x_min -= clearance;

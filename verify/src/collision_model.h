@@ -50,7 +50,4 @@ struct CollisionModel {
 /** @throws std::invalid_argument when the model has no collision geometry. */
 CollisionModel buildCollisionModel(const RobotModel& model, const Scene& scene);
 
-/** Convex hull (triangulated, outward) of points via qhull; empty when degenerate. */
-TriangleMesh convexHull(const std::vector<Eigen::Vector3d>& points);
-
 }  // namespace clearstep::detail

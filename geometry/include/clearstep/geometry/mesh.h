@@ -67,6 +67,9 @@ void append(TriangleMesh& mesh, const TriangleMesh& other);
 
 /** Tessellations of URDF primitives, centred at the origin, closed and outward. */
 TriangleMesh makeBox(const Eigen::Vector3d& size);
+/** The convex hull of the points (qhull), triangulated with outward normals, its vertices a
+ *  subset of the points; empty when there are fewer than 4 points or they are coplanar. */
+TriangleMesh convexHull(const std::vector<Eigen::Vector3d>& points);
 TriangleMesh makeCylinder(double radius, double length, int segments = 32);  ///< axis z
 TriangleMesh makeSphere(double radius, int rings = 16, int segments = 32);
 
