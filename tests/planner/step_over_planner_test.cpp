@@ -373,7 +373,12 @@ TEST(StepOverPlanner, Box50x150P0RaiseWhenTheWaistMovesLittle) {
 // Disabled, a known open problem (the session note gives the numbers): on the bundled HRP-2 the
 // 200 mm box is r_h = 0.90 of our h_max(50 mm) = 221.9 mm, and the rear stance shank, whose knee
 // protrudes 0.118 m, comes within 10 mm of the obstacle in the approach and Phase 1 at every
-// step length; shrinking the step (step 12) moves the obstacle closer to it.
+// step length; shrinking the step (step 12) moves the obstacle closer to it. Measured
+// 2026-12-17: it stays infeasible with --clearance 0 (the stance shank mesh touches the box at
+// t = 4.15 s, the end of Phase 1), with the outline-only check at clearance 0, with --min-knee 5,
+// with --phase1-waist-lift 0.03 or 0.06 and with --waist-travel 0 or 0.5: at p4 a waist far
+// enough back (or high enough) for the stance knee leaves the front foot out of reach. With the
+// defaults the highest 50 mm deep box that plans is 150 mm (160 mm does not).
 TEST(StepOverPlanner, DISABLED_Box50x200Plans) {
   const PlanResult r =
       planStepOver(Obstacle{0.05, 0.20, 1.0}, hrp2().model, hrp2().profile, hrp2().lookup);
