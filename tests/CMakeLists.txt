@@ -6,6 +6,10 @@ include(GoogleTest)
 set(CLEARSTEP_SHARED_MODELS_DIR "${CMAKE_SOURCE_DIR}/../shared/models" CACHE PATH
     "Third-party robot models used by tests")
 
+# Per-test time limit (s); the sanitizer builds raise it (instrumented code runs several times
+# slower).
+set(CLEARSTEP_TEST_TIMEOUT 600 CACHE STRING "ctest time limit per test, s")
+
 # One test executable per module: tests/<module>/*.cpp.
 function(clearstep_module_tests module)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
@@ -21,7 +25,7 @@ function(clearstep_module_tests module)
     CLEARSTEP_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     CLEARSTEP_BINARY_DIR="${CMAKE_BINARY_DIR}"
     CLEARSTEP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${CLEARSTEP_TEST_TIMEOUT})
 endfunction()
 
 clearstep_module_tests(geometry clearstep::geometry)
