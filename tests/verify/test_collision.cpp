@@ -4,6 +4,7 @@
 #include "certify.h"
 #include "collision_model.h"
 #include "exact.h"
+#include "one_body_fixture.h"
 
 #include <clearstep/geometry/kinematics.h>
 #include <clearstep/geometry/mesh_distance.h>
@@ -18,6 +19,7 @@ namespace {
 
 using detail::BodyGeometry;
 using detail::CollisionModel;
+using test::oneBodyRobot;
 
 Eigen::Isometry3d randomPose(std::mt19937& rng, double spread) {
   std::uniform_real_distribution<double> u(-1, 1);
@@ -37,41 +39,6 @@ TriangleMesh lumpy(double radius, unsigned seed) {
   return m;
 }
 
-/** A one-body "robot": root link (no geometry) -> prismatic x -> slider -> revolute y -> arm
- *  carrying `mesh` at an offset. */
-RobotModel oneBodyRobot(const TriangleMesh& mesh, const Eigen::Vector3d& arm_offset) {
-  Link root;
-  root.name = "root";
-  root.inertial.mass = 1;
-  Link slider;
-  slider.name = "slider";
-  slider.inertial.mass = 1;
-  Link arm;
-  arm.name = "arm";
-  arm.inertial.mass = 1;
-  LinkGeometry g;
-  g.mesh = std::make_shared<const TriangleMesh>(mesh);
-  g.X_LG.translation() = arm_offset;
-  g.source = "test";
-  g.hash = meshHash(mesh);
-  arm.collision.push_back(g);
-  Joint px;
-  px.name = "px";
-  px.type = JointType::Prismatic;
-  px.parent_link = 0;
-  px.child_link = 1;
-  px.axis_J = Eigen::Vector3d::UnitX();
-  px.limits = {true, -10, 10, 100, 100};
-  Joint ry;
-  ry.name = "ry";
-  ry.type = JointType::Revolute;
-  ry.parent_link = 1;
-  ry.child_link = 2;
-  ry.axis_J = Eigen::Vector3d::UnitY();
-  ry.limits = {true, -10, 10, 100, 100};
-  return RobotModel("one", {root, slider, arm}, {px, ry});
-}
-
 /** A plan moving (px, ry) linearly in time between two states (constant velocity). */
 Plan linearPlan(double t1, Eigen::Vector2d q0, Eigen::Vector2d q1, double base_z = 0) {
   std::vector<PlanWaypoint> w(2);
@@ -85,13 +52,6 @@ Plan linearPlan(double t1, Eigen::Vector2d q0, Eigen::Vector2d q1, double base_z
   return Plan("one", {"px", "ry"}, w, {{0, t1, Support::Double, "test"}});
 }
 
-detail::PlanModelMap identityMap() {
-  detail::PlanModelMap m;
-  m.q_of_plan_joint = {0, 1};
-  m.plan_joint_of_q = {0, 1};
-  return m;
-}
-
 detail::CertificationResult certifyObstacle(const Plan& plan, const RobotModel& model,
                                             const Scene& scene, double margin, int depth = 30,
                                             double sample_period = 1e-3) {
@@ -102,7 +62,7 @@ detail::CertificationResult certifyObstacle(const Plan& plan, const RobotModel& 
   opt.max_bisection_depth = depth;
   std::vector<detail::PairSpec> pairs{
       {CheckKind::Obstacle, 0, 0, margin, {{plan.startTime(), plan.endTime()}}}};
-  return detail::certifyCollisions(plan, model, cm, identityMap(), pairs, opt);
+  return detail::certifyCollisions(plan, model, cm, test::oneBodyMap(), pairs, opt);
 }
 
 Scene wallScene(double x_center, double thickness) {
@@ -344,9 +304,9 @@ void expectSameDecisions(const Plan& plan, const RobotModel& model, const Scene&
   std::vector<detail::PairSpec> pairs{
       {CheckKind::Obstacle, 0, 0, margin, {{plan.startTime(), plan.endTime()}}}};
   const auto full =
-      detail::certifyCollisions(plan, model, cm, identityMap(), pairs, opt, false, false);
+      detail::certifyCollisions(plan, model, cm, test::oneBodyMap(), pairs, opt, false, false);
   const auto fast =
-      detail::certifyCollisions(plan, model, cm, identityMap(), pairs, opt, false, true);
+      detail::certifyCollisions(plan, model, cm, test::oneBodyMap(), pairs, opt, false, true);
   ASSERT_EQ(full.pairs.size(), fast.pairs.size());
   EXPECT_EQ(full.nodes, fast.nodes);  // the same bisection
   for (std::size_t p = 0; p < full.pairs.size(); ++p) {
@@ -407,7 +367,7 @@ TEST(Certification, CertifiedBoundHoldsUnderBruteForceSamplingAt0p1ms) {
   ASSERT_DOUBLE_EQ(r.pairs[0].certified_fraction, 1.0);
   ASSERT_FALSE(r.pairs[0].violated);
   const CollisionModel cm = detail::buildCollisionModel(model, scene);
-  const detail::PlanModelMap map = identityMap();
+  const detail::PlanModelMap map = test::oneBodyMap();
   double lowest = 1e9;
   for (int k = 0; k <= 2000; ++k) {
     const PlanState st = plan.state(1e-4 * k);

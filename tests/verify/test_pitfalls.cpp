@@ -1,9 +1,11 @@
 // Geometry pitfalls of issue 6 not covered in test_collision.cpp: non-finite plans never reach
 // the verifier, parallel faces 1e-9 m either side of a margin are decided exactly, bodies moved
 // between queries need no bounding-volume refresh (poses are arguments, the geometry is
-// immutable), and the convex-hull (GJK) lower bound is accurate far below our margins.
+// immutable), the convex-hull (GJK) lower bound is accurate far below our margins, and an
+// obstacle completely inside a link's mesh is caught (containment).
 #include "certify.h"
 #include "collision_model.h"
+#include "one_body_fixture.h"
 
 #include <clearstep/planner/plan_io.h>
 
@@ -16,37 +18,10 @@
 namespace clearstep {
 namespace {
 
+using test::oneBodyRobot;
 using ::testing::HasSubstr;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-/** root -> prismatic x "px" -> slider -> revolute y "ry" -> arm carrying `mesh`. */
-RobotModel oneBody(const TriangleMesh& mesh) {
-  Link root, slider, arm;
-  root.name = "root";
-  slider.name = "slider";
-  arm.name = "arm";
-  root.inertial.mass = slider.inertial.mass = arm.inertial.mass = 1;
-  LinkGeometry g;
-  g.mesh = std::make_shared<const TriangleMesh>(mesh);
-  g.source = "test";
-  g.hash = meshHash(mesh);
-  arm.collision.push_back(g);
-  Joint px, ry;
-  px.name = "px";
-  px.type = JointType::Prismatic;
-  px.parent_link = 0;
-  px.child_link = 1;
-  px.axis_J = Eigen::Vector3d::UnitX();
-  px.limits = {true, -10, 10, 100, 100};
-  ry.name = "ry";
-  ry.type = JointType::Revolute;
-  ry.parent_link = 1;
-  ry.child_link = 2;
-  ry.axis_J = Eigen::Vector3d::UnitY();
-  ry.limits = {true, -10, 10, 100, 100};
-  return RobotModel("one", {root, slider, arm}, {px, ry});
-}
 
 std::vector<PlanWaypoint> still(double x, double t1) {
   std::vector<PlanWaypoint> w(2);
@@ -101,9 +76,7 @@ detail::CertificationResult certifyStill(const RobotModel& model, double x, cons
   const detail::CollisionModel cm = detail::buildCollisionModel(model, scene);
   VerifyOptions opt;
   opt.obstacle_margin_m = margin;
-  detail::PlanModelMap map;
-  map.q_of_plan_joint = {0, 1};
-  map.plan_joint_of_q = {0, 1};
+  const detail::PlanModelMap map = test::oneBodyMap();
   const Plan plan = stillPlan(x);
   std::vector<detail::PairSpec> pairs{{CheckKind::Obstacle, 0, 0, margin, {{0.0, 0.1}}}};
   return detail::certifyCollisions(plan, model, cm, map, pairs, opt);
@@ -113,7 +86,7 @@ TEST(Pitfalls, ParallelFacesOneNanometreAroundTheMarginAreDecidedExactly) {
   // A 2 cm cube's +x face parallel to a wall's -x face (x = 0.4995), 1e-9 m beyond or inside
   // a 10 mm margin: far below FCL's float-free but rounding-limited distance, and inside the
   // 1e-6 m ambiguity band, so the exact check decides.
-  const RobotModel model = oneBody(makeBox({0.02, 0.02, 0.02}));
+  const RobotModel model = oneBodyRobot(makeBox({0.02, 0.02, 0.02}));
   Scene wall;
   wall.obstacles.push_back({"wall", Eigen::Vector3d(0.5, 0, 0), Eigen::Vector3d(0.001, 2, 2)});
   const double margin = 0.01, face = 0.4995;
@@ -129,11 +102,39 @@ TEST(Pitfalls, ParallelFacesOneNanometreAroundTheMarginAreDecidedExactly) {
   EXPECT_GT(inside.exact.queries + outside.exact.queries, 0u);
 }
 
+TEST(Pitfalls, BodyCompletelyInsideARobotLinkMeshIsCaught) {
+  // A 2 cm obstacle cube entirely inside the arm's closed 30 cm box mesh: the surfaces are
+  // 14 cm apart and the hulls overlap, so only the containment test (an obstacle vertex inside
+  // the link's mesh, exactly) can find it. (The reverse, a link inside an obstacle, is in
+  // test_collision.cpp.) Moved just outside the margin, the same obstacle is certified clear.
+  const RobotModel model = oneBodyRobot(makeBox({0.3, 0.3, 0.3}));
+  Scene inside;
+  inside.obstacles.push_back(
+      {"pebble", Eigen::Vector3d(0.5, 0, 0), Eigen::Vector3d(0.02, 0.02, 0.02)});
+  const double margin = 0.01;
+  const auto r = certifyStill(model, 0.5, inside, margin);
+  ASSERT_EQ(r.pairs.size(), 1u);
+  EXPECT_TRUE(r.pairs[0].violated);
+  EXPECT_LT(r.pairs[0].certified_fraction, 1.0);
+  ASSERT_FALSE(r.violations.empty());
+  EXPECT_THAT(r.violations.front().detail, HasSubstr("contained"));
+  EXPECT_TRUE(r.violations.front().decided_exactly);
+  EXPECT_EQ(r.violations.front().signed_distance, 0.0);
+  // Arm face at 0.5 + 0.15; the pebble's near face beyond it by the margin and 1 mm.
+  Scene outside;
+  outside.obstacles.push_back({"pebble", Eigen::Vector3d(0.65 + margin + 0.001 + 0.01, 0, 0),
+                               Eigen::Vector3d(0.02, 0.02, 0.02)});
+  const auto clear = certifyStill(model, 0.5, outside, margin);
+  EXPECT_FALSE(clear.pairs[0].violated);
+  EXPECT_TRUE(clear.violations.empty());
+  EXPECT_DOUBLE_EQ(clear.pairs[0].certified_fraction, 1.0);
+}
+
 TEST(Pitfalls, MovedBodiesNeedNoBoundingVolumeRefresh) {
   // The collision geometry is built once and immutable; a pose is an argument of every query.
   // Moving a body away and back gives the same distance as before, and each distance is the
   // closed form for its pose: no stale bounding volume can be used.
-  const RobotModel model = oneBody(makeBox({0.02, 0.02, 0.02}));
+  const RobotModel model = oneBodyRobot(makeBox({0.02, 0.02, 0.02}));
   Scene box;
   box.obstacles.push_back({"box", Eigen::Vector3d(0.5, 0, 0), Eigen::Vector3d(0.1, 0.1, 0.1)});
   const detail::CollisionModel cm = detail::buildCollisionModel(model, box);
@@ -158,7 +159,7 @@ TEST(Pitfalls, HullLowerBoundIsBelowAndWithinMicrometresOfTheTrueDistance) {
   // FCL's GJK on the convex hulls (hullDistanceLowerBound, tolerance subtracted) against the
   // closed-form face distance at our margins (1, 5 and 10 mm) and at rotated poses against the
   // BVH mesh distance: never above it, and within 1e-5 m (a hundredth of the smallest margin).
-  const RobotModel model = oneBody(makeBox({0.02, 0.02, 0.02}));
+  const RobotModel model = oneBodyRobot(makeBox({0.02, 0.02, 0.02}));
   Scene box;
   box.obstacles.push_back({"box", Eigen::Vector3d(0.5, 0, 0), Eigen::Vector3d(0.1, 0.1, 0.1)});
   const detail::CollisionModel cm = detail::buildCollisionModel(model, box);
