@@ -1,6 +1,7 @@
 #include "certify.h"
 
 #include "exact.h"
+#include "fault_injection.h"
 
 #include <clearstep/geometry/kinematics.h>
 #include <clearstep/geometry/mesh_distance.h>
@@ -9,12 +10,14 @@
 #include <fcl/narrowphase/distance.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <exception>
 #include <limits>
 #include <memory>
 #include <sstream>
+#include <stdexcept>
 #include <thread>
 
 namespace clearstep::detail {
@@ -86,7 +89,19 @@ std::string fmt(double v, int prec = 6) {
   return s.str();
 }
 
+std::atomic<DistanceFaultHook> g_distance_fault{nullptr};
+
+/** Test-only fault injection (fault_injection.h): nothing unless a test set a hook. */
+void injectFault(DistanceQuery query, double& min_distance) {
+  if (const DistanceFaultHook hook = g_distance_fault.load(std::memory_order_relaxed))
+    hook(query, min_distance);
+}
+
 }  // namespace
+
+void setDistanceFaultHook(DistanceFaultHook hook) {
+  g_distance_fault.store(hook, std::memory_order_relaxed);
+}
 
 BodyDistance meshDistanceFcl(const BodyGeometry& a, const Eigen::Isometry3d& X_WA,
                              const BodyGeometry& b, const Eigen::Isometry3d& X_WB) {
@@ -95,6 +110,11 @@ BodyDistance meshDistanceFcl(const BodyGeometry& a, const Eigen::Isometry3d& X_W
   const fcl::DistanceRequestd req(true);
   fcl::DistanceResultd res;
   fcl::distance(a.bvh.get(), toFcl(X_WA), b.bvh.get(), toFcl(X_WB), req, res);
+  injectFault(DistanceQuery::Mesh, res.min_distance);
+  // A NaN would pass std::max below as 0 (contact), an infinity as certainly clear: neither is
+  // a distance, so the query fails (the certifier makes the pair undecided).
+  if (!std::isfinite(res.min_distance))
+    throw std::runtime_error("meshDistanceFcl(): FCL returned distance " + fmt(res.min_distance));
   BodyDistance out;
   out.distance = std::max(0.0, res.min_distance);
   out.triangle_a = static_cast<int>(res.b1);
@@ -123,6 +143,7 @@ double hullDistanceLowerBound(const BodyGeometry& a, const Eigen::Isometry3d& X_
   req.distance_tolerance = kGjkTolerance;
   fcl::DistanceResultd res;
   fcl::distance(a.hull.get(), toFcl(X_WA), b.hull.get(), toFcl(X_WB), req, res);
+  injectFault(DistanceQuery::Hull, res.min_distance);
   if (!std::isfinite(res.min_distance)) return 0;  // fail closed: no bound
   return std::max(0.0, res.min_distance - kGjkGuard);
 }
@@ -166,8 +187,12 @@ ObstacleProximity obstacleProximity(const Plan& plan, const RobotModel& model,
       const double ds =
           (X_WA * A.sphere_center - O.sphere_center).norm() - A.sphere_radius - O.sphere_radius;
       if (ds > margin + kMeshGuard) continue;
-      if (hullDistanceLowerBound(A, X_WA, O, I) > margin + kMeshGuard) continue;
-      if (meshDistanceFcl(A, X_WA, O, I).distance < margin) return true;
+      try {
+        if (hullDistanceLowerBound(A, X_WA, O, I) > margin + kMeshGuard) continue;
+        if (meshDistanceFcl(A, X_WA, O, I).distance < margin) return true;
+      } catch (const std::exception&) {
+        return true;  // no distance: not shown to be clear of the obstacle
+      }
     }
     return false;
   };
@@ -383,6 +408,21 @@ class Certifier {
     a.violations.push_back(std::move(v));
   }
 
+  /** A distance query of pair p failed on [ta, tb]: the pair is undecided there (never
+   *  certified, not bisected further: the failure says nothing about the halves). */
+  void queryFailed(int p, double ta, double tb, double tm, const std::string& what) {
+    Accumulator& acc = acc_[static_cast<std::size_t>(p)];
+    acc.result.undecided = true;
+    Violation u;
+    u.kind = pairs_[static_cast<std::size_t>(p)].kind;
+    u.t = tm;
+    u.a = acc.result.a;
+    u.b = acc.result.b;
+    u.signed_distance = 0;  // no distance known (the detail says why)
+    u.detail = "distance query failed on [" + fmt(ta, 9) + ", " + fmt(tb, 9) + "] s: " + what;
+    if (undecided_.size() < 1000) undecided_.push_back(u);
+  }
+
   void process(const Node& node, std::vector<Node>& stack) {
     ++nodes_;
     const double ta = node.ta, tb = node.tb, tm = 0.5 * (ta + tb);
@@ -465,21 +505,31 @@ class Certifier {
             continue;
           }
         }
+        // Fail closed: an exception from FCL or libccd, or a distance that is not a number
+        // (meshDistanceFcl throws then), leaves the pair undecided on this node.
         double dh = 0;
-        {
-          ScopedTimer timer(stats_.hull_s, time_stages_);
-          ++stats_.hull_queries;
-          dh = hullDistanceLowerBound(A, X_A, *B, X_B);
-        }
-        if (dh > need) {
-          ++stats_.hull_certified;
-          certify(dh);
+        try {
+          {
+            ScopedTimer timer(stats_.hull_s, time_stages_);
+            ++stats_.hull_queries;
+            dh = hullDistanceLowerBound(A, X_A, *B, X_B);
+          }
+          if (dh > need) {
+            ++stats_.hull_certified;
+            certify(dh);
+            continue;
+          }
+          {
+            ScopedTimer timer(stats_.mesh_s, time_stages_);
+            ++stats_.mesh_queries;
+            bd = meshDistanceFcl(A, X_A, *B, X_B);
+          }
+        } catch (const std::exception& e) {
+          queryFailed(p, ta, tb, tm, e.what());
           continue;
-        }
-        {
-          ScopedTimer timer(stats_.mesh_s, time_stages_);
-          ++stats_.mesh_queries;
-          bd = meshDistanceFcl(A, X_A, *B, X_B);
+        } catch (...) {
+          queryFailed(p, ta, tb, tm, "unknown exception");
+          continue;
         }
         if (bd.triangle_a >= 0 && bd.triangle_b >= 0)
           witness_[static_cast<std::size_t>(p)] = {
