@@ -1,6 +1,7 @@
 #include <clearstep/planner/obstacle.h>
 
 #include "format_number.h"
+#include "json_text.h"
 
 #include <nlohmann/json.hpp>
 
@@ -40,12 +41,8 @@ std::string stripPrefix(const std::string& what) {
   return what;
 }
 
-/** A JSON value as short text for a message. */
-std::string shortDump(const json& j) {
-  std::string s = j.dump();
-  if (s.size() > 60) s = s.substr(0, 57) + "...";
-  return s;
-}
+/** A JSON value as short text for a message (bounded in depth: see shortJsonText()). */
+std::string shortDump(const json& j) { return detail::shortJsonText(j); }
 
 /** First pass over the text: finds syntax errors and number overflows and which top-level
  *  field they occur in, and duplicate top-level fields (which nlohmann would silently

@@ -5,6 +5,7 @@
 #include <clearstep/geometry/atomic_file.h>
 
 #include "format_number.h"
+#include "json_text.h"
 
 #include <nlohmann/json.hpp>
 
@@ -148,12 +149,8 @@ std::string stripPrefix(const std::string& what) {
   return what;
 }
 
-/** A JSON value as short text for a message. */
-std::string shortDump(const json& j) {
-  std::string s = j.dump(-1, ' ', false, json::error_handler_t::replace);
-  if (s.size() > 60) s = s.substr(0, 57) + "...";
-  return s;
-}
+/** A JSON value as short text for a message (bounded in depth: see shortJsonText()). */
+std::string shortDump(const json& j) { return detail::shortJsonText(j); }
 
 /** First pass over the text, tracking the path of every value: finds syntax errors, number
  *  overflows (1e400) and duplicate members (which nlohmann would silently collapse), and says
