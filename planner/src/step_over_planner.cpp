@@ -335,9 +335,9 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
     in1.interior.delta_z += swing_raise[0];
     in1.interior.delta_z_far += swing_raise[0];
     in3.interior.delta_z += swing_raise[1];
+    in3.interior.delta_z_far += swing_raise[1];
     in1.waist_lift = {o.phase1_waist_lift, o.phase1_waist_lift, o.phase1_waist_lift, 0.0};
     in3.waist_lift = {0.0, lift3, lift3, lift3};
-    in3.interior.delta_z_far += swing_raise[1];
     const std::string raise_text = swing_raise[0] > 0 || swing_raise[1] > 0
                                        ? ", swing raise front " + fmt(swing_raise[0]) +
                                              " m, rear " + fmt(swing_raise[1]) + " m"
