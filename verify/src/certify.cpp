@@ -408,19 +408,31 @@ class Certifier {
     a.violations.push_back(std::move(v));
   }
 
-  /** A distance query of pair p failed on [ta, tb]: the pair is undecided there (never
-   *  certified, not bisected further: the failure says nothing about the halves). */
-  void queryFailed(int p, double ta, double tb, double tm, const std::string& what) {
+  /** Pair p is undecided around t (the first 1000 such stretches are listed). `bd`: the
+   *  query's witness points, when a distance was known. */
+  void markUndecided(int p, double t, double d, const BodyDistance* bd, std::string detail) {
     Accumulator& acc = acc_[static_cast<std::size_t>(p)];
     acc.result.undecided = true;
     Violation u;
     u.kind = pairs_[static_cast<std::size_t>(p)].kind;
-    u.t = tm;
+    u.t = t;
     u.a = acc.result.a;
     u.b = acc.result.b;
-    u.signed_distance = 0;  // no distance known (the detail says why)
-    u.detail = "distance query failed on [" + fmt(ta, 9) + ", " + fmt(tb, 9) + "] s: " + what;
-    if (undecided_.size() < 1000) undecided_.push_back(u);
+    u.signed_distance = d;
+    if (bd) {
+      u.p_WA = bd->p_WA;
+      u.p_WB = bd->p_WB;
+    }
+    u.detail = std::move(detail);
+    if (undecided_.size() < 1000) undecided_.push_back(std::move(u));
+  }
+
+  /** A distance query of pair p failed on [ta, tb]: the pair is undecided there (never
+   *  certified, not bisected further: the failure says nothing about the halves). No distance
+   *  is known (the detail says why). */
+  void queryFailed(int p, double ta, double tb, double tm, const std::string& what) {
+    markUndecided(p, tm, 0.0, nullptr,
+                  "distance query failed on [" + fmt(ta, 9) + ", " + fmt(tb, 9) + "] s: " + what);
   }
 
   void process(const Node& node, std::vector<Node>& stack) {
@@ -602,21 +614,13 @@ class Certifier {
       const bool stuck = ambiguous_here && width <= opt_.sample_period_s;
       if (stuck || node.depth >= opt_.max_bisection_depth) {
         if (!violated_here) {
-          acc.result.undecided = true;
-          Violation u;
-          u.kind = spec.kind;
-          u.t = tm;
-          u.a = acc.result.a;
-          u.b = acc.result.b;
-          u.signed_distance = d;
-          u.p_WA = bd.p_WA;
-          u.p_WB = bd.p_WB;
-          u.detail = (stuck ? std::string("distance within the ambiguity band of the margin")
-                            : "bisection depth limit " + std::to_string(opt_.max_bisection_depth) +
-                                  " reached") +
-                     " on [" + fmt(ta, 9) + ", " + fmt(tb, 9) + "] s: distance " + fmt(d, 9) +
-                     " m, motion bound " + fmt(mu, 9) + " m, margin " + fmt(spec.margin) + " m";
-          if (undecided_.size() < 1000) undecided_.push_back(u);
+          markUndecided(p, tm, d, &bd,
+                        (stuck ? std::string("distance within the ambiguity band of the margin")
+                               : "bisection depth limit " +
+                                     std::to_string(opt_.max_bisection_depth) + " reached") +
+                            " on [" + fmt(ta, 9) + ", " + fmt(tb, 9) + "] s: distance " +
+                            fmt(d, 9) + " m, motion bound " + fmt(mu, 9) + " m, margin " +
+                            fmt(spec.margin) + " m");
         }
         continue;
       }
