@@ -386,15 +386,22 @@ class Certifier {
     (void)bd;
   }
 
-  void addViolation(int p, double t, double d, const BodyDistance& bd, bool exact,
-                    const std::string& detail) {
-    Accumulator& a = acc_[static_cast<std::size_t>(p)];
-    a.result.violated = true;
+  /** A Violation of pair p at t with its kind and link names filled in. */
+  Violation violationOf(int p, double t) const {
+    const Accumulator& a = acc_[static_cast<std::size_t>(p)];
     Violation v;
     v.kind = pairs_[static_cast<std::size_t>(p)].kind;
     v.t = t;
     v.a = a.result.a;
     v.b = a.result.b;
+    return v;
+  }
+
+  void addViolation(int p, double t, double d, const BodyDistance& bd, bool exact,
+                    const std::string& detail) {
+    Accumulator& a = acc_[static_cast<std::size_t>(p)];
+    a.result.violated = true;
+    Violation v = violationOf(p, t);
     v.signed_distance = d;
     v.amount = a.result.margin - d;
     v.p_WA = bd.p_WA;
@@ -411,13 +418,8 @@ class Certifier {
   /** Pair p is undecided around t (the first 1000 such stretches are listed). `bd`: the
    *  query's witness points, when a distance was known. */
   void markUndecided(int p, double t, double d, const BodyDistance* bd, std::string detail) {
-    Accumulator& acc = acc_[static_cast<std::size_t>(p)];
-    acc.result.undecided = true;
-    Violation u;
-    u.kind = pairs_[static_cast<std::size_t>(p)].kind;
-    u.t = t;
-    u.a = acc.result.a;
-    u.b = acc.result.b;
+    acc_[static_cast<std::size_t>(p)].result.undecided = true;
+    Violation u = violationOf(p, t);
     u.signed_distance = d;
     if (bd) {
       u.p_WA = bd->p_WA;
