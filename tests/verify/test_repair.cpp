@@ -77,14 +77,12 @@ TEST(Repair, AnObstacleAboveHMaxEndsAtTheFirstAttemptWithThePlannersReason) {
   EXPECT_NE(r.reason.find("no change left"), std::string::npos) << r.reason;
 }
 
-// Disabled, a known open problem: on the bundled HRP-2 the plans the verifier rejects fail at the
-// rear (stance / last-swinging) shank, which a shorter step or a lower waist moves towards the
-// obstacle (eq. (3)); repair() then ends with "no change left" instead of a certified plan. With
-// the Phase 3 waist lift (StepOverOptions::phase3_waist_lift) the 50 x 150 mm box plans and
-// certifies at eq. (2)'s step, but the +60 mm step below still ends: attempt 1 s_l 464 mm, waist
-// 554 mm, unsafe (LLEG_LINK3 at t = 7.01 s); s_l 454 mm: no plan; waist 549 mm: no plan. A 50 x
-// 100 mm box certifies the +60 mm step as it is, so it cannot stand in.
-TEST(Repair, DISABLED_ATooLongStepIsShrunkUntilCertifiedAndEveryAttemptIsRecorded) {
+// The planner's own 2D check is reduced to the paper's touching test, so the plans it accepts come
+// within millimetres of the box; the verifier's 10 mm margin rejects them. Shrinking the step
+// alone does not help (every shorter step again passes the lenient check at a few mm: measured,
+// s_l 464 down to 384 mm all unsafe); repair() also raises the planner's clearance by the 3D
+// shortfall, and the planner shrinks the step until its check holds.
+TEST(Repair, ATooLongStepIsShrunkUntilCertifiedAndEveryAttemptIsRecorded) {
   RepairOptions o = quickOptions();
   // Deliberately too long: 60 mm beyond eq. (2), and the planner's own 2D check reduced to the
   // paper's touching test, so that the verifier (10 mm obstacle margin) is what rejects it.
@@ -96,9 +94,9 @@ TEST(Repair, DISABLED_ATooLongStepIsShrunkUntilCertifiedAndEveryAttemptIsRecorde
   const RepairResult r = repair(box, hrp2().model, hrp2().profile, hrp2().lookup, o);
   std::string log;
   for (const RepairAttempt& a : r.attempts)
-    log += std::to_string(a.index) + ": s_l " + std::to_string(a.step_length) + ", waist " +
-           std::to_string(a.waist_height) + ", " + toString(a.verdict) + ", " + a.deciding_problem +
-           " -> " + a.change + "\n";
+    log += std::to_string(a.index) + ": clearance " + std::to_string(a.start_sagittal_clearance) +
+           ", s_l " + std::to_string(a.step_length) + ", waist " + std::to_string(a.waist_height) +
+           ", " + toString(a.verdict) + ", " + a.deciding_problem + " -> " + a.change + "\n";
   ASSERT_TRUE(r.certified) << r.reason << "\n" << log;
   ASSERT_GE(r.attempts.size(), 2u) << "the too-long step was certified as it was:\n" << log;
   EXPECT_NE(r.attempts.front().verdict, Verdict::CertifiedSafe) << log;
@@ -108,12 +106,20 @@ TEST(Repair, DISABLED_ATooLongStepIsShrunkUntilCertifiedAndEveryAttemptIsRecorde
     EXPECT_TRUE(a.planned) << log;
     EXPECT_FALSE(a.deciding_problem.empty()) << log;
     EXPECT_FALSE(a.change.empty()) << log;
-    // Each change makes the next start strictly shorter or lower, never longer or higher.
+    // Each change makes the next start strictly shorter or lower, never longer; a shorter step
+    // starts from eq. (5)'s waist for it (NaN) unless repair has lowered the waist itself.
     const bool shorter = next.start_step_length < a.step_length - 1e-9;
     const bool lower = next.start_waist_height < a.waist_height - 1e-9;
     EXPECT_TRUE(shorter || lower) << log;
     EXPECT_LE(next.start_step_length, a.step_length + 1e-12) << log;
-    EXPECT_LE(next.start_waist_height, a.waist_height + 1e-12) << log;
+    if (!shorter) {
+      EXPECT_TRUE(lower) << log;
+    }
+    // An obstacle violation raises the planner's clearance; it never comes down.
+    EXPECT_GE(next.start_sagittal_clearance, a.start_sagittal_clearance) << log;
+    if (a.deciding_problem.rfind("obstacle", 0) == 0) {
+      EXPECT_GT(next.start_sagittal_clearance, a.start_sagittal_clearance) << log;
+    }
   }
   EXPECT_EQ(r.attempts.back().verdict, Verdict::CertifiedSafe);
   EXPECT_LT(r.attempts.back().step_length, o.planner.initial_step_length);

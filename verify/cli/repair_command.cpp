@@ -37,7 +37,7 @@ std::string mm(double metres) {
 
 void printAttempt(std::ostream& out, const RepairAttempt& a) {
   out << "attempt " << a.index << ": start s_l " << mm(a.start_step_length) << ", waist "
-      << mm(a.start_waist_height) << "\n";
+      << mm(a.start_waist_height) << ", 2D clearance " << mm(a.start_sagittal_clearance) << "\n";
   if (!a.planned) {
     out << "  planner: no plan (" << a.planner_reason << ")\n";
   } else {
@@ -57,7 +57,9 @@ void addRepairCommand(CLI::App& app, int* exit_code) {
   CLI::App* cmd = app.add_subcommand(
       "repair",
       "Plan the step over a box, verify it, and while it is not certified shrink the step length "
-      "(obstacle contacts, undecided cases) or lower the waist (self-collision, floor, limits, "
+      "(obstacle contacts, undecided cases; a link closer to the box than the margin also raises "
+      "the "
+      "planner's 2D clearance by the shortfall) or lower the waist (self-collision, floor, limits, "
       "balance) and plan again, until certified safe or no change is left (verify/repair.h). "
       "Writes the last plan and its reports. Exit code 0 certified safe, 1 unsafe or no plan, "
       "3 unknown, 2 bad input.");
@@ -70,6 +72,13 @@ void addRepairCommand(CLI::App& app, int* exit_code) {
       ->capture_default_str();
   cmd->add_option("--repair-waist", a->options.waist_lowering_m,
                   "Waist lowering per repair attempt, m")
+      ->capture_default_str();
+  cmd->add_option("--repair-clearance-slack", a->options.clearance_slack_m,
+                  "An obstacle violation raises the planner's 2D clearance by the shortfall plus "
+                  "this, m")
+      ->capture_default_str();
+  cmd->add_option("--repair-max-clearance", a->options.max_sagittal_clearance_m,
+                  "Never raise the planner's 2D clearance above this, m")
       ->capture_default_str();
   cmd->add_option("--repair-attempts", a->options.max_attempts,
                   "At most this many plan + verify rounds")

@@ -61,6 +61,10 @@ void RepairOptions::validate() const {
     bad("step_reduction_m", step_reduction_m, "must be finite and > 0");
   if (!std::isfinite(waist_lowering_m) || !(waist_lowering_m > 0))
     bad("waist_lowering_m", waist_lowering_m, "must be finite and > 0");
+  if (!std::isfinite(clearance_slack_m) || clearance_slack_m < 0)
+    bad("clearance_slack_m", clearance_slack_m, "must be finite and >= 0");
+  if (!std::isfinite(max_sagittal_clearance_m) || max_sagittal_clearance_m < 0)
+    bad("max_sagittal_clearance_m", max_sagittal_clearance_m, "must be finite and >= 0");
   if (max_attempts < 1) bad("max_attempts", max_attempts, "must be >= 1");
   validateStepOverOptions(planner);
   verify.validate();
@@ -72,6 +76,10 @@ RepairResult repair(const Obstacle& obstacle, const RobotModel& model, const Rob
   RepairResult result;
   StepOverOptions planner = options.planner;
   std::optional<RepairAttempt> last;  // the last attempt that produced a plan
+  // Where the waist starts after a shorter step: the caller's start (NaN: eq. (5) for the new
+  // step) until repair lowers the waist itself. The planner's own lowering (step 11) was for the
+  // longer step and is not carried over: it would pin the shorter step below eq. (5)'s waist.
+  double waist_start = options.planner.initial_waist_height;
   bool last_change_was_step = false, tried_other = false;
   for (int index = 1;; ++index) {
     if (index > options.max_attempts) {
@@ -83,6 +91,7 @@ RepairResult repair(const Obstacle& obstacle, const RobotModel& model, const Rob
     a.index = index;
     a.start_step_length = planner.initial_step_length;
     a.start_waist_height = planner.initial_waist_height;
+    a.start_sagittal_clearance = planner.sagittal_clearance;
     PlanResult planned = planStepOver(obstacle, model, profile, lookup, planner);
     a.planned = planned.feasible;
     auto finish = [&](std::string change, std::string reason) {
@@ -101,7 +110,7 @@ RepairResult repair(const Obstacle& obstacle, const RobotModel& model, const Rob
           const double z = last->waist_height - options.waist_lowering_m;
           if (z >= planner.min_waist_height) {
             planner.initial_step_length = last->step_length;
-            planner.initial_waist_height = z;
+            planner.initial_waist_height = waist_start = z;
             last_change_was_step = false;
             finish("waist height -= " + mm(options.waist_lowering_m) + " (to " + mm(z) +
                        ") from attempt " + std::to_string(last->index) +
@@ -111,7 +120,7 @@ RepairResult repair(const Obstacle& obstacle, const RobotModel& model, const Rob
           }
         } else {
           planner.initial_step_length = last->step_length - options.step_reduction_m;
-          planner.initial_waist_height = last->waist_height;
+          planner.initial_waist_height = waist_start = last->start_waist_height;
           last_change_was_step = true;
           finish("step length -= " + mm(options.step_reduction_m) + " (to " +
                      mm(planner.initial_step_length) + ") from attempt " +
@@ -156,10 +165,20 @@ RepairResult repair(const Obstacle& obstacle, const RobotModel& model, const Rob
     last_change_was_step = shrink_step;
     if (shrink_step) {
       planner.initial_step_length = a.step_length - options.step_reduction_m;
-      planner.initial_waist_height = a.waist_height;
-      finish("step length -= " + mm(options.step_reduction_m) + " (to " +
-                 mm(planner.initial_step_length) + ")",
-             "");
+      planner.initial_waist_height = waist_start;
+      std::string change = "step length -= " + mm(options.step_reduction_m) + " (to " +
+                           mm(planner.initial_step_length) + ")";
+      if (problem && problem->kind == CheckKind::Obstacle &&
+          std::isfinite(problem->signed_distance)) {
+        const double shortfall = options.verify.obstacle_margin_m - problem->signed_distance;
+        const double c = planner.sagittal_clearance + shortfall + options.clearance_slack_m;
+        if (shortfall > 0 && c <= options.max_sagittal_clearance_m) {
+          planner.sagittal_clearance = c;
+          change += ", planner 2D clearance += " + mm(shortfall + options.clearance_slack_m) +
+                    " (to " + mm(c) + ": " + mm(shortfall) + " short of the obstacle margin)";
+        }
+      }
+      finish(change, "");
     } else {
       const double z = a.waist_height - options.waist_lowering_m;
       if (z < planner.min_waist_height) {
@@ -170,7 +189,7 @@ RepairResult repair(const Obstacle& obstacle, const RobotModel& model, const Rob
         return result;
       }
       planner.initial_step_length = a.step_length;
-      planner.initial_waist_height = z;
+      planner.initial_waist_height = waist_start = z;
       finish("waist height -= " + mm(options.waist_lowering_m) + " (to " + mm(z) + ")", "");
     }
   }
