@@ -3,6 +3,7 @@
 #include <clearstep/planner/feasibility.h>
 
 #include "format_number.h"
+#include "json_text.h"
 
 #include <nlohmann/json.hpp>
 
@@ -145,9 +146,9 @@ struct Reader {
   }
 
   double number(const json& v, const std::string& field) const {
-    if (!v.is_number()) fail(field, "must be a number, got " + v.dump());
+    if (!v.is_number()) fail(field, "must be a number, got " + detail::shortJsonText(v));
     const double d = v.get<double>();
-    if (!std::isfinite(d)) fail(field, "is not finite: " + v.dump());
+    if (!std::isfinite(d)) fail(field, "is not finite: " + detail::shortJsonText(v));
     return d;
   }
   double number(const json& obj, const std::string& parent, const std::string& key) const {
@@ -170,17 +171,20 @@ struct Reader {
   }
   long integer(const json& obj, const std::string& parent, const std::string& key) const {
     const json& v = at(obj, parent, key);
-    if (!v.is_number_integer()) fail(join(parent, key), "must be an integer, got " + v.dump());
+    if (!v.is_number_integer())
+      fail(join(parent, key), "must be an integer, got " + detail::shortJsonText(v));
     return v.get<long>();
   }
   bool boolean(const json& obj, const std::string& parent, const std::string& key) const {
     const json& v = at(obj, parent, key);
-    if (!v.is_boolean()) fail(join(parent, key), "must be true or false, got " + v.dump());
+    if (!v.is_boolean())
+      fail(join(parent, key), "must be true or false, got " + detail::shortJsonText(v));
     return v.get<bool>();
   }
   std::string string(const json& obj, const std::string& parent, const std::string& key) const {
     const json& v = at(obj, parent, key);
-    if (!v.is_string()) fail(join(parent, key), "must be a string, got " + v.dump());
+    if (!v.is_string())
+      fail(join(parent, key), "must be a string, got " + detail::shortJsonText(v));
     return v.get<std::string>();
   }
   const json& arrayOf(const json& obj, const std::string& parent, const std::string& key,
@@ -188,7 +192,7 @@ struct Reader {
     const json& v = at(obj, parent, key);
     if (!v.is_array() || v.size() < min_size)
       fail(join(parent, key), "must be an array of at least " + std::to_string(min_size) +
-                                  " elements, got " + v.dump().substr(0, 80));
+                                  " elements, got " + detail::shortJsonText(v));
     return v;
   }
   std::vector<double> numbers(const json& obj, const std::string& parent,
@@ -203,7 +207,8 @@ struct Reader {
                                bool allow_null = false) const {
     const json& a = at(obj, parent, key);
     const std::string f = join(parent, key);
-    if (!a.is_array() || a.size() != 3) fail(f, "must be an array of 3 numbers, got " + a.dump());
+    if (!a.is_array() || a.size() != 3)
+      fail(f, "must be an array of 3 numbers, got " + detail::shortJsonText(a));
     std::array<double, 3> out{};
     for (std::size_t i = 0; i < 3; ++i) {
       const std::string fi = f + "[" + std::to_string(i) + "]";
@@ -212,7 +217,8 @@ struct Reader {
     return out;
   }
   Point2 pointAt(const json& v, const std::string& f) const {
-    if (!v.is_array() || v.size() != 2) fail(f, "must be an [x, z] pair, got " + v.dump());
+    if (!v.is_array() || v.size() != 2)
+      fail(f, "must be an [x, z] pair, got " + detail::shortJsonText(v));
     return {number(v[0], f + "[0]"), number(v[1], f + "[1]")};
   }
   Point2 pointOf(const json& obj, const std::string& parent, const std::string& key) const {

@@ -12,10 +12,11 @@ namespace json_text_detail {
 constexpr std::size_t kShortTextLimit = 60;  ///< characters of a message's value text
 constexpr int kShortTextDepth = 8;           ///< nesting levels shown, "..." below
 
-inline void append(const nlohmann::json& j, std::string& out, int depth) {
+template <class Json>
+void append(const Json& j, std::string& out, int depth) {
   if (out.size() > kShortTextLimit) return;  // enough text: the rest is cut anyway
   if (!j.is_structured()) {
-    out += j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+    out += j.dump(-1, ' ', false, Json::error_handler_t::replace);
     return;
   }
   const bool array = j.is_array();
@@ -27,10 +28,7 @@ inline void append(const nlohmann::json& j, std::string& out, int depth) {
     for (auto it = j.begin(); it != j.end() && out.size() <= kShortTextLimit; ++it) {
       if (!first) out += ',';
       first = false;
-      if (!array)
-        out += nlohmann::json(it.key()).dump(-1, ' ', false,
-                                             nlohmann::json::error_handler_t::replace) +
-               ':';
+      if (!array) out += Json(it.key()).dump(-1, ' ', false, Json::error_handler_t::replace) + ':';
       append(*it, out, depth + 1);
     }
   }
@@ -42,8 +40,10 @@ inline void append(const nlohmann::json& j, std::string& out, int depth) {
 /** `j` as compact JSON text (what j.dump() gives), cut to 60 characters with "..." when
  *  longer. Unlike dump(), bounded in depth and length: nlohmann's serializer recurses once per
  *  nesting level, so dumping a deeply nested input ([[[[...]]]] 10000 deep, a bad-input case)
- *  overflowed the stack under AddressSanitizer and would in any build at a larger depth. */
-inline std::string shortJsonText(const nlohmann::json& j) {
+ *  overflowed the stack under AddressSanitizer and would in any build at a larger depth.
+ *  Json: nlohmann::json or nlohmann::ordered_json. */
+template <class Json>
+std::string shortJsonText(const Json& j) {
   std::string s;
   json_text_detail::append(j, s, 0);
   if (s.size() > json_text_detail::kShortTextLimit) s = s.substr(0, 57) + "...";

@@ -375,6 +375,11 @@ p = plan_dict(); p["waypoints"][1]["q"] = [0.0] * (len(JOINTS) - 1)
 plan_case("wrong_joint_count", p, ["waypoints[1].q", "29 values", "expected 30"])
 p = plan_dict(); p["joint_names"][4] = "RLEG_JOINT9"
 plan_case("unknown_joint_name", p, ["'RLEG_JOINT9'", "not a joint of model 'HRP2'"], fn="")
+p = plan_dict(); p["joint_names"].remove("LARM_JOINT6")
+for w in p["waypoints"]:
+    w["q"].pop(); w["qdot"].pop()
+plan_case("missing_joint", p, ["29 joints", "model 'HRP2'", "LARM_JOINT6",
+                               "--allow-missing-joints"], fn="")
 p = plan_dict(); p["joint_names"][1] = "RLEG_JOINT0"
 plan_case("duplicate_joint_name", p, ["joint_names[1]", "\"RLEG_JOINT0\" is listed twice"])
 p = plan_dict(); p["robot"] = "HRP4C"
@@ -420,6 +425,33 @@ case("plan_missing_file",
      ["verify", "{corpus}/plan/does_not_exist.json", "--json", "{out}/report.json"],
      ["{corpus}/plan/does_not_exist.json", "cannot read"], output="report.json")
 write("plan/valid_static.json", json.dumps(plan_dict(), indent=1) + "\n")
+
+# ------------------------------------------------------------------------------------------
+# Feasibility tables (`clearstep plan --depth 0.05 --height 0.1 --feasibility FILE -o OUT`): the
+# header and options of the committed HRP-2 table with one bad value; the message shows the value
+# cut short, never the whole input.
+# ------------------------------------------------------------------------------------------
+
+with open(os.path.join(HERE, "..", "..", "meshes", "hrp2", "feasibility.json")) as f:
+    TABLE = json.load(f)
+
+
+def feasibility_case(name, options_change, expect):
+    t = {k: TABLE[k] for k in ("schema", "robot", "generator")}
+    t["options"] = dict(TABLE["options"], **options_change)
+    text = json.dumps(t, indent=1) + "\n"
+    text = text.replace('"@NESTED@"', "[" * 5000 + "]" * 5000)
+    rel = write("feasibility/%s.json" % name, text)
+    case("feasibility_" + name,
+         ["plan", "--depth", "0.05", "--height", "0.1", "--feasibility", "{corpus}/" + rel, "-o",
+          "{out}/plan.json"], ["readFeasibilityTable()", "{corpus}/" + rel] + expect,
+         output="plan.json")
+
+
+feasibility_case("nested_integer", {"global_evaluations": "@NESTED@"},
+                 ["'options.global_evaluations'", "must be an integer", "[[[[[[[[[...]]]]]]]]]"])
+feasibility_case("string_integer", {"global_restarts": "6"},
+                 ["'options.global_restarts'", "must be an integer", '"6"'])
 
 # ------------------------------------------------------------------------------------------
 # CSV import (`clearstep verify FILE --csv --obstacle OBST --obstacle-x 0.3 --json OUT`)

@@ -210,7 +210,7 @@ TEST(BadInputCorpus, CoversTheIssueListAndEveryFileExists) {
     }
   }
   EXPECT_GE(rejected, 40u);
-  EXPECT_EQ(prefixes, (std::set<std::string>{"csv", "obstacle", "plan", "urdf"}));
+  EXPECT_EQ(prefixes, (std::set<std::string>{"csv", "feasibility", "obstacle", "plan", "urdf"}));
   // The committed symlink that points out of the model root is still a symlink.
   EXPECT_TRUE(fs::is_symlink(corpusDir() / "urdf" / "meshes" / "link_out.stl"));
 }

@@ -142,6 +142,36 @@ TEST_F(VerifyHrp2, ThreadsGiveTheSamePairResultsAsOneThread) {
   EXPECT_EQ(one.exact.queries, par.exact.queries);
 }
 
+TEST_F(VerifyHrp2, APlanMissingAModelJointIsBadInputUnlessAllowed) {
+  const Plan full = test::standingPlan(*robot_, 1.0);
+  // The same plan without its last joint (a wrist: holding it at 0 keeps the robot clear).
+  std::vector<std::string> names = full.jointNames();
+  const std::string dropped = names.back();
+  names.pop_back();
+  std::vector<PlanWaypoint> waypoints = full.waypoints();
+  for (PlanWaypoint& w : waypoints) {
+    w.q.conservativeResize(w.q.size() - 1);
+    w.qdot.conservativeResize(w.qdot.size() - 1);
+  }
+  const Plan partial(full.robot(), names, waypoints, full.support());
+  const Scene scene = boxAt(0.4, 0.05, 0.15);
+  try {
+    verify(partial, robot_->model, robot_->profile, scene);
+    FAIL() << "a plan without " << dropped << " was verified";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("'" + robot_->model.name() + "'"));
+    EXPECT_THAT(e.what(), HasSubstr(dropped));
+    EXPECT_THAT(e.what(), HasSubstr("allow_missing_joints"));
+  }
+  VerifyOptions o;
+  o.allow_missing_joints = true;
+  const VerificationReport r = verify(partial, robot_->model, robot_->profile, scene, o);
+  bool noted = false;
+  for (const std::string& line : r.sampled)
+    noted |= line.find("'" + dropped + "'") != std::string::npos;
+  EXPECT_TRUE(noted) << "the held joint is not listed in the report";
+}
+
 TEST_F(VerifyHrp2, InvalidOptionsAreRejectedWithTheirName) {
   const Plan plan = test::standingPlan(*robot_, 1.0);
   VerifyOptions o;

@@ -130,6 +130,8 @@ void addVerifyOptions(CLI::App& cmd, VerifyOptions& o, const std::string& prefix
   cmd.add_option("--max-samples", o.max_samples,
                  "Refuse plans needing more samples than this (duration / sample period)")
       ->capture_default_str();
+  cmd.add_flag("--allow-missing-joints", o.allow_missing_joints,
+               "Hold model joints the plan does not list at 0 (default: such a plan is bad input)");
 }
 
 void writeVerifyOutputs(const VerificationReport& report, const ReportInput& input,

@@ -168,6 +168,22 @@ VerificationReport verify(const Plan& plan, const RobotModel& model, const Robot
 
   std::vector<std::string> missing;
   const detail::PlanModelMap map = detail::mapPlanToModel(plan, model, &missing);
+  if (!missing.empty() && !options.allow_missing_joints) {
+    std::string names;
+    for (std::size_t i = 0; i < missing.size(); ++i) {
+      if (i == 8) {
+        names += ", ... (" + std::to_string(missing.size() - 8) + " more)";
+        break;
+      }
+      names += (i ? ", " : "") + missing[i];
+    }
+    throw std::invalid_argument(
+        "verify(): the plan lists " + std::to_string(plan.jointNames().size()) + " joints but " +
+        std::to_string(missing.size()) + " movable joint(s) of model '" + model.name() +
+        "' are not among them: " + names +
+        " (a joint the plan does not command has no known position; allow_missing_joints / "
+        "--allow-missing-joints holds them at 0)");
+  }
   const detail::CollisionModel cm = detail::buildCollisionModel(model, scene);
   const std::vector<detail::PairSpec> pairs =
       detail::collisionPairs(plan, model, profile, cm, options);

@@ -52,6 +52,10 @@ struct VerifyOptions {
   /** Refuse a plan whose duration / sample_period_s exceeds this many samples (a 1e7 s plan,
    *  or a 1e-9 s period, would otherwise run for days): hitting it is bad input. */
   std::size_t max_samples = 2'000'000;
+  /** A plan that does not list every movable joint of the model is bad input (a joint it does
+   *  not command has no known position). When true, such joints are held at 0 instead and the
+   *  report lists each one in `sampled` as a note. */
+  bool allow_missing_joints = false;
 
   /** @throws std::invalid_argument naming the option and its value when inconsistent:
    *  negative margins, non-positive periods, depth outside [1, 60], threads < 1,
@@ -61,7 +65,8 @@ struct VerifyOptions {
 
 /** Verifies a plan for a robot (model + profile) in a scene.
  *  @throws std::invalid_argument when the plan does not fit the model (unknown joint names,
- *  robot name mismatch), the options are invalid, or the plan needs more than
+ *  robot name mismatch, model joints the plan does not list unless allow_missing_joints),
+ *  the options are invalid, or the plan needs more than
  *  options.max_samples samples; a collision, limit or balance problem is a
  *  verdict, not an exception. */
 VerificationReport verify(const Plan& plan, const RobotModel& model, const RobotProfile& profile,
