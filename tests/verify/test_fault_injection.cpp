@@ -131,5 +131,19 @@ TEST_F(FaultInjection, ExceptionInAHullDistanceQueryMakesTheVerdictUnknown) {
   expectFailedClosed(run(Fault::Throw, DistanceQuery::Hull), "injected FCL failure");
 }
 
+TEST_F(FaultInjection, NaNHullDistanceIsNoBoundAndTheMeshQueryDecides) {
+  // Without a fault the hull bounds certify every pair the spheres do not: no mesh query.
+  VerificationReport r = run(Fault::None, DistanceQuery::Hull);
+  ASSERT_EQ(r.verdict, Verdict::CertifiedSafe) << r.summary;
+  ASSERT_EQ(g_mesh_queries.load(), 0);
+  // A NaN hull distance is taken as no bound (0), not as clear: that pair's node then needs a
+  // mesh query, which certifies it (the plan is clear, so CertifiedSafe is right here).
+  g_hull_queries = g_mesh_queries = 0;
+  r = run(Fault::NaN, DistanceQuery::Hull);
+  EXPECT_EQ(g_injected.load(), 1);
+  EXPECT_EQ(r.verdict, Verdict::CertifiedSafe) << r.summary;
+  EXPECT_GE(g_mesh_queries.load(), 1) << "the NaN hull distance certified its pair";
+}
+
 }  // namespace
 }  // namespace clearstep
