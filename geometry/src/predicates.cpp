@@ -116,6 +116,11 @@ bool pointInRect(const Point2& p, const Rect2& r) {
 }
 
 bool segmentMeetsRect(const Point2& a, const Point2& b, const Rect2& r, Arithmetic arithmetic) {
+  // Bounding boxes apart: no meeting (comparisons of the given doubles, exact in any mode).
+  if (std::max(a.x(), b.x()) < r.x_min || std::min(a.x(), b.x()) > r.x_max ||
+      std::max(a.y(), b.y()) < r.z_min || std::min(a.y(), b.y()) > r.z_max) {
+    return false;
+  }
   if (pointInRect(a, r) || pointInRect(b, r)) {
     return true;
   }
@@ -196,6 +201,17 @@ bool polygonIntersectsRect(const std::vector<Point2>& polygon, const Rect2& rect
   const std::size_t n = polygon.size();
   if (n == 1) {
     return pointInRect(polygon[0], rect);
+  }
+  // The polygon's bounding box apart from the rectangle: disjoint (exact comparisons).
+  double x_min = polygon[0].x(), x_max = x_min, z_min = polygon[0].y(), z_max = z_min;
+  for (const Point2& p : polygon) {
+    x_min = std::min(x_min, p.x());
+    x_max = std::max(x_max, p.x());
+    z_min = std::min(z_min, p.y());
+    z_max = std::max(z_max, p.y());
+  }
+  if (x_max < rect.x_min || x_min > rect.x_max || z_max < rect.z_min || z_min > rect.z_max) {
+    return false;
   }
   // Boundaries meet, or a polygon vertex is inside the rectangle (covered by the edge test,
   // which accepts an endpoint inside).

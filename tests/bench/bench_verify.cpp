@@ -285,7 +285,7 @@ void BM_VerifyStages(benchmark::State& state) {
         seconds([&] { detail::checkKinematics(F.plan, model, F.map, F.options, report); });
     const double t_sag = seconds([&] {
       const detail::ObstacleProximity prox =
-          detail::obstacleProximity(F.plan, model, F.cm, F.map, F.options);
+          detail::obstacleProximity(F.plan, model, F.cm, F.map, F.options, &F.pairs, &cert);
       detail::crossValidateSagittal(F.plan, model, profile, F.scene, F.map, F.options, prox,
                                     report);
     });

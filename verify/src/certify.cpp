@@ -164,13 +164,27 @@ double floorDistance(const BodyGeometry& a, const Eigen::Isometry3d& X_WA, int* 
 
 ObstacleProximity obstacleProximity(const Plan& plan, const RobotModel& model,
                                     const CollisionModel& cm, const PlanModelMap& map,
-                                    const VerifyOptions& options) {
+                                    const VerifyOptions& options,
+                                    const std::vector<PairSpec>* pairs,
+                                    const CertificationResult* certified) {
   struct Cache {
     double t = std::numeric_limits<double>::quiet_NaN();
     std::vector<Eigen::Isometry3d> X_WL;
+    /** [body * obstacles + obstacle]: the certified intervals of that pair, or null. */
+    std::vector<const std::vector<std::pair<double, double>>*> spans;
   };
   auto cache = std::make_shared<Cache>();
-  return [&plan, &model, &cm, &map, cache, margin = options.obstacle_margin_m](double t, int link) {
+  const std::size_t n_obstacles = cm.obstacles.size();
+  cache->spans.assign(cm.links.size() * n_obstacles, nullptr);
+  if (pairs && certified && certified->certified.size() == pairs->size())
+    for (std::size_t p = 0; p < pairs->size(); ++p) {
+      const PairSpec& spec = (*pairs)[p];
+      if (spec.kind == CheckKind::Obstacle && spec.margin >= options.obstacle_margin_m)
+        cache->spans[static_cast<std::size_t>(spec.body_a) * n_obstacles +
+                     static_cast<std::size_t>(spec.body_b)] = &certified->certified[p];
+    }
+  return [&plan, &model, &cm, &map, cache, n_obstacles, margin = options.obstacle_margin_m](
+             double t, int link) {
     const int body = cm.body_of_link.at(static_cast<std::size_t>(link));
     if (body < 0) return false;
     if (!(t == cache->t)) {  // FK once per time, shared by the parts asked about at t
@@ -181,7 +195,14 @@ ObstacleProximity obstacleProximity(const Plan& plan, const RobotModel& model,
     const BodyGeometry& A = cm.links[static_cast<std::size_t>(body)];
     const Eigen::Isometry3d& X_WA = cache->X_WL[static_cast<std::size_t>(link)];
     const Eigen::Isometry3d I = Eigen::Isometry3d::Identity();
-    for (const BodyGeometry& O : cm.obstacles) {
+    for (std::size_t o = 0; o < n_obstacles; ++o) {
+      const BodyGeometry& O = cm.obstacles[o];
+      if (const auto* spans = cache->spans[static_cast<std::size_t>(body) * n_obstacles + o]) {
+        const auto after = std::upper_bound(
+            spans->begin(), spans->end(), t,
+            [](double x, const std::pair<double, double>& span) { return x < span.first; });
+        if (after != spans->begin() && t <= std::prev(after)->second) continue;  // certified
+      }
       // The bounding spheres and the hulls bound the mesh distance from below: beyond the
       // margin (by more than FCL's rounding) they prove the mesh distance is too.
       const double ds =
@@ -287,7 +308,8 @@ class Certifier {
         opt_(opt),
         time_stages_(time_stages),
         skip_futile_(skip_futile),
-        witness_(pairs.size(), {0, 0}) {
+        witness_(pairs.size(), {0, 0}),
+        certified_(pairs.size()) {
     acc_.resize(pairs.size());
     for (std::size_t p = 0; p < pairs.size(); ++p) {
       PairResult& r = acc_[p].result;
@@ -339,6 +361,19 @@ class Certifier {
       out.pairs.push_back(r);
     }
     out.undecided = std::move(undecided_);
+    // Depth first and earliest first, a pair's certified nodes come in time order and were
+    // merged as they came; sort and merge again so that this never depends on the order.
+    for (auto& list : certified_) {
+      std::sort(list.begin(), list.end());
+      std::vector<std::pair<double, double>> merged;
+      for (const auto& span : list)
+        if (!merged.empty() && span.first <= merged.back().second)
+          merged.back().second = std::max(merged.back().second, span.second);
+        else
+          merged.push_back(span);
+      list = std::move(merged);
+    }
+    out.certified = std::move(certified_);
     return out;
   }
 
@@ -473,6 +508,13 @@ class Certifier {
       const double guard = std::max(kMeshGuard, opt_.ambiguity_band_m);
       auto certify = [&](double lower_bound) {
         acc.certified_time += span;
+        if (spec.kind == CheckKind::Obstacle) {
+          auto& list = certified_[static_cast<std::size_t>(p)];
+          if (!list.empty() && list.back().second >= ta)
+            list.back().second = std::max(list.back().second, tb);
+          else
+            list.emplace_back(ta, tb);
+        }
         acc.result.certified_lower_bound =
             std::min(acc.result.certified_lower_bound, lower_bound - mu);
       };
@@ -643,6 +685,7 @@ class Certifier {
   const bool time_stages_;
   const bool skip_futile_;
   std::vector<std::pair<int, int>> witness_;  ///< per pair: a mesh vertex of A and of B
+  std::vector<std::vector<std::pair<double, double>>> certified_;  ///< obstacle pairs' intervals
   std::vector<Accumulator> acc_;
   std::vector<Eigen::Isometry3d> X_WL_;
   std::vector<double> excursion_, mu_;
@@ -692,9 +735,13 @@ CertificationResult certifyCollisions(const Plan& plan, const RobotModel& model,
     if (e) std::rethrow_exception(e);
   CertificationResult out;
   out.pairs.resize(pairs.size());
+  out.certified.resize(pairs.size());
   for (std::size_t k = 0; k < threads; ++k) {
     CertificationResult& r = part[k];
-    for (std::size_t i = 0; i < r.pairs.size(); ++i) out.pairs[index[k][i]] = std::move(r.pairs[i]);
+    for (std::size_t i = 0; i < r.pairs.size(); ++i) {
+      out.pairs[index[k][i]] = std::move(r.pairs[i]);
+      out.certified[index[k][i]] = std::move(r.certified[i]);
+    }
     auto append = [](auto& to, auto& from) {
       to.insert(to.end(), std::make_move_iterator(from.begin()),
                 std::make_move_iterator(from.end()));

@@ -52,6 +52,10 @@ struct CertificationResult {
   ExactCheckStats exact;
   std::size_t nodes = 0;  ///< bisection nodes visited (FK evaluations)
   CertifyStats stats;
+  /** Per pair (pair order), for obstacle pairs only (empty for the others): the time intervals
+   *  certified clear of the margin, sorted and merged. The sagittal cross-validation reads
+   *  them instead of querying the mesh distance at instants inside them. */
+  std::vector<std::vector<std::pair<double, double>>> certified;
 };
 
 /** Certifies the pairs; `time_stages` fills the wall times of CertificationResult::stats (the
@@ -85,10 +89,15 @@ double hullDistanceLowerBound(const BodyGeometry& a, const Eigen::Isometry3d& X_
 
 /** The 3D oracle of the sagittal cross-validation: true when the link's mesh is closer than
  *  options.obstacle_margin_m to an obstacle's at t (FCL mesh distance). The closure keeps the
- *  last time's FK, so the six leg parts asked about one sample share one FK. */
+ *  last time's FK, so the six leg parts asked about one sample share one FK. With `certified`
+ *  (the certification of `pairs`), an instant inside an interval certified for the link and an
+ *  obstacle is clear of that obstacle without a query (certification proved the distance above
+ *  the margin over the whole interval); both are referenced, not copied. */
 ObstacleProximity obstacleProximity(const Plan& plan, const RobotModel& model,
                                     const CollisionModel& cm, const PlanModelMap& map,
-                                    const VerifyOptions& options);
+                                    const VerifyOptions& options,
+                                    const std::vector<PairSpec>* pairs = nullptr,
+                                    const CertificationResult* certified = nullptr);
 
 /** Height above the floor of the lowest vertex (exact for the mesh: hull vertices are mesh
  *  vertices), m; negative when below. */
