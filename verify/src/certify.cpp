@@ -309,8 +309,14 @@ class Certifier {
         time_stages_(time_stages),
         skip_futile_(skip_futile),
         witness_(pairs.size(), {0, 0}),
-        certified_(pairs.size()) {
+        certified_(pairs.size()),
+        relative_(pairs.size()),
+        hull_gap_(pairs.size(), kInf) {
     acc_.resize(pairs.size());
+    for (std::size_t p = 0; p < pairs.size(); ++p)
+      if (pairs[p].kind == CheckKind::SelfCollision)
+        relative_[p] = relativeJoints(cm.links[static_cast<std::size_t>(pairs[p].body_a)].link,
+                                      cm.links[static_cast<std::size_t>(pairs[p].body_b)].link);
     for (std::size_t p = 0; p < pairs.size(); ++p) {
       PairResult& r = acc_[p].result;
       const PairSpec& s = pairs[p];
@@ -378,6 +384,38 @@ class Certifier {
   }
 
  private:
+  /** The joints whose motion changes the relative pose of links a and b: those on the paths
+   *  from a and from b up to their lowest common ancestor link (whose own parent joint, and the
+   *  floating base, move both alike), each with the lever arm to the link on its side (1 for a
+   *  prismatic joint, whose travel moves every point by itself). */
+  std::vector<std::pair<int, double>> relativeJoints(int a, int b) const {
+    std::vector<char> above_b(model_.links().size(), 0);
+    for (int l = b; l >= 0;) {
+      above_b[static_cast<std::size_t>(l)] = 1;
+      const int j = model_.links()[static_cast<std::size_t>(l)].parent_joint;
+      l = j < 0 ? -1 : model_.joints()[static_cast<std::size_t>(j)].parent_link;
+    }
+    int common = a;
+    while (common >= 0 && !above_b[static_cast<std::size_t>(common)]) {
+      const int j = model_.links()[static_cast<std::size_t>(common)].parent_joint;
+      common = j < 0 ? -1 : model_.joints()[static_cast<std::size_t>(j)].parent_link;
+    }
+    std::vector<std::pair<int, double>> out;
+    for (int side : {a, b})
+      for (int l = side; l >= 0 && l != common;) {
+        const int j = model_.links()[static_cast<std::size_t>(l)].parent_joint;
+        if (j < 0) break;
+        const Joint& joint = model_.joints()[static_cast<std::size_t>(j)];
+        const double lever =
+            joint.type == JointType::Prismatic
+                ? 1.0
+                : cm_.lever[static_cast<std::size_t>(side)][static_cast<std::size_t>(j)];
+        out.emplace_back(j, lever);
+        l = joint.parent_link;
+      }
+    return out;
+  }
+
   /** Upper bound on how far any point of each link moves from its position at tm over [ta, tb]. */
   void motionBounds(double ta, double tb, double tm, const PlanState& s) {
     const std::size_t nj = plan_.jointNames().size();
@@ -500,7 +538,12 @@ class Certifier {
       if (spec.kind == CheckKind::SelfCollision) {
         B = &cm_.links[static_cast<std::size_t>(spec.body_b)];
         X_B = X_WL_[static_cast<std::size_t>(B->link)];
-        mu += mu_[static_cast<std::size_t>(spec.body_b)];
+        // The distance of two links changes only with their relative motion: bound it by the
+        // joints between them (never more than the sum of their absolute bounds).
+        double relative = 0;
+        for (const auto& [j, lever] : relative_[static_cast<std::size_t>(p)])
+          relative += excursion_[static_cast<std::size_t>(j)] * lever;
+        mu = std::min(mu + mu_[static_cast<std::size_t>(spec.body_b)], relative);
       } else if (spec.kind == CheckKind::Obstacle) {
         B = &cm_.obstacles[static_cast<std::size_t>(spec.body_b)];
       }
@@ -575,11 +618,22 @@ class Certifier {
             certify(dh);
             continue;
           }
+          double& gap = hull_gap_[static_cast<std::size_t>(p)];
+          if (skip_futile_ && dh >= 0 && dh + gap <= need && tb - ta > opt_.sample_period_s &&
+              node.depth < opt_.max_bisection_depth) {
+            // The mesh distance has exceeded this pair's hull distance by at most `gap` so far:
+            // a mesh query here would most likely not certify this node, which is then bisected
+            // anyway. Skipping it changes no decision (only which instants are queried).
+            ++stats_.futile_skipped;
+            next.push_back(p);
+            continue;
+          }
           {
             ScopedTimer timer(stats_.mesh_s, time_stages_);
             ++stats_.mesh_queries;
             bd = meshDistanceFcl(A, X_A, *B, X_B);
           }
+          if (dh >= 0) gap = std::isinf(gap) ? bd.distance - dh : std::max(gap, bd.distance - dh);
         } catch (const std::exception& e) {
           queryFailed(p, ta, tb, tm, e.what());
           continue;
@@ -686,6 +740,9 @@ class Certifier {
   const bool skip_futile_;
   std::vector<std::pair<int, int>> witness_;  ///< per pair: a mesh vertex of A and of B
   std::vector<std::vector<std::pair<double, double>>> certified_;  ///< obstacle pairs' intervals
+  std::vector<std::vector<std::pair<int, double>>> relative_;      ///< self pairs: relativeJoints()
+  /** Per pair: the largest (mesh − hull distance) seen so far, m; infinite before the first. */
+  std::vector<double> hull_gap_;
   std::vector<Accumulator> acc_;
   std::vector<Eigen::Isometry3d> X_WL_;
   std::vector<double> excursion_, mu_;
