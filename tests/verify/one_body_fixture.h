@@ -14,9 +14,12 @@
 namespace clearstep::test {
 
 /** root -> prismatic x "px" -> slider -> revolute y "ry" -> arm carrying `mesh` at
- *  `arm_offset` (m, in the arm's frame). Limits ±10 (m or rad), 100 per s and per s². */
+ *  `arm_offset` (m, in the arm's frame). Limits ±10 (m or rad), 100 per s and per s². With
+ *  `root_mesh` the root carries that mesh at `root_offset` too (for self-collision tests). */
 inline RobotModel oneBodyRobot(const TriangleMesh& mesh,
-                               const Eigen::Vector3d& arm_offset = Eigen::Vector3d::Zero()) {
+                               const Eigen::Vector3d& arm_offset = Eigen::Vector3d::Zero(),
+                               const TriangleMesh* root_mesh = nullptr,
+                               const Eigen::Vector3d& root_offset = Eigen::Vector3d::Zero()) {
   Link root, slider, arm;
   root.name = "root";
   slider.name = "slider";
@@ -28,6 +31,14 @@ inline RobotModel oneBodyRobot(const TriangleMesh& mesh,
   g.source = "test";
   g.hash = meshHash(mesh);
   arm.collision.push_back(g);
+  if (root_mesh) {
+    LinkGeometry r;
+    r.mesh = std::make_shared<const TriangleMesh>(*root_mesh);
+    r.X_LG.translation() = root_offset;
+    r.source = "test";
+    r.hash = meshHash(*root_mesh);
+    root.collision.push_back(r);
+  }
   Joint px, ry;
   px.name = "px";
   px.type = JointType::Prismatic;

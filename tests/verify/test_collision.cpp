@@ -187,6 +187,55 @@ TEST(Certification, TunnellingThroughThinWallIsFound) {
   EXPECT_NEAR(r.violations.front().t, 0.004795, 2e-5);
 }
 
+// The same crossings between two links of one robot: a self pair's motion bound counts only the
+// joints between the two links, and must still catch what passes between the samples.
+detail::CertificationResult certifySelf(const Plan& plan, const RobotModel& model, double margin,
+                                        double sample_period) {
+  const CollisionModel cm = detail::buildCollisionModel(model, Scene{});
+  VerifyOptions opt;
+  opt.self_margin_m = margin;
+  opt.sample_period_s = sample_period;
+  std::vector<detail::PairSpec> pairs{
+      {CheckKind::SelfCollision, 0, 1, margin, {{plan.startTime(), plan.endTime()}}}};
+  return detail::certifyCollisions(plan, model, cm, test::oneBodyMap(), pairs, opt);
+}
+
+TEST(Certification, SelfCollisionTunnellingAndRotationAreFoundUnderABaseMovingBoth) {
+  // The wall of TunnellingThroughThinWallIsFound, now carried by the robot's root link: the
+  // cube on the arm crosses it in 10 ms while the base carries both 5 m sideways (a motion
+  // that changes no distance between them and that the bound leaves out).
+  const TriangleMesh wall = makeBox({0.001, 2, 2});
+  const RobotModel model = oneBodyRobot(makeBox({0.02, 0.02, 0.02}), Eigen::Vector3d::Zero(), &wall,
+                                        Eigen::Vector3d(0.5, 0, 0));
+  Plan plan = linearPlan(0.01, {0.0, 0.0}, {1.0, 0.0});
+  {
+    std::vector<PlanWaypoint> w = plan.waypoints();
+    w[1].p_WB.y() = 5.0;
+    for (PlanWaypoint& p : w) p.v_WB = Eigen::Vector3d(0, 500, 0);
+    plan = Plan("one", {"px", "ry"}, w, plan.support());
+  }
+  auto r = certifySelf(plan, model, 0.01, 1e-5);
+  ASSERT_EQ(r.pairs.size(), 1u);
+  EXPECT_TRUE(r.pairs[0].violated);
+  ASSERT_FALSE(r.violations.empty());
+  EXPECT_NEAR(r.violations.front().t, 0.004795, 2e-5);
+  EXPECT_EQ(r.violations.front().kind, CheckKind::SelfCollision);
+  // The rod of RotationDominatedGrazeOfACornerIsFound, the corner box on the root link.
+  const double reach = 0.5 - 0.005 + 0.01;
+  const TriangleMesh corner = makeBox({0.02, 0.02, 0.02});
+  const RobotModel arm =
+      oneBodyRobot(makeBox({0.01, 0.01, 0.5}), Eigen::Vector3d(0, 0, -0.25), &corner,
+                   Eigen::Vector3d(-reach * std::sin(M_PI / 4), 0, -reach * std::cos(M_PI / 4)));
+  r = certifySelf(linearPlan(0.02, {0.0, 0.0}, {0.0, M_PI / 2}), arm, 0.001, 1e-3);
+  EXPECT_TRUE(r.pairs[0].violated);
+  ASSERT_FALSE(r.violations.empty());
+  EXPECT_NEAR(r.violations.front().t, 0.01, 0.004);
+  // Clear of the wall, the same pair is certified: the bound is not just pessimistic.
+  r = certifySelf(linearPlan(1.0, {0.0, 0.0}, {0.3, 0.5}), model, 0.01, 1e-3);
+  EXPECT_FALSE(r.pairs[0].violated);
+  EXPECT_DOUBLE_EQ(r.pairs[0].certified_fraction, 1.0);
+}
+
 TEST(Certification, ClearMotionIsCertified) {
   const RobotModel model = oneBodyRobot(makeBox({0.02, 0.02, 0.02}), Eigen::Vector3d::Zero());
   const Plan plan = linearPlan(1.0, {0.0, 0.0}, {0.3, 0.5});
