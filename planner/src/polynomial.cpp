@@ -240,7 +240,11 @@ Extrema PiecewisePolynomial::extrema(double ta, double tb) const {
   const double hi = std::clamp(tb, knots_.front(), knots_.back());
   bool first = true;
   Extrema e;
-  for (std::size_t i = 0; i < pieces_.size(); ++i) {
+  // The pieces that meet [lo, hi]: from the first whose end is >= lo (binary search) to the
+  // last whose start is <= hi; the others would be skipped (a > b) anyway.
+  const std::size_t i0 = static_cast<std::size_t>(
+      std::lower_bound(knots_.begin() + 1, knots_.end(), lo) - (knots_.begin() + 1));
+  for (std::size_t i = i0; i < pieces_.size() && knots_[i] <= hi; ++i) {
     const double a = std::max(lo, knots_[i]);
     const double b = std::min(hi, knots_[i + 1]);
     if (a > b) continue;

@@ -295,6 +295,42 @@ std::vector<Violation> mergeStretches(std::vector<Violation> instants, double ga
   return out;
 }
 
+/** Minimum and maximum of a piecewise polynomial over [ta, tb], as
+ *  PiecewisePolynomial::extrema() gives them, with each whole piece's extrema computed once:
+ *  only the (at most two) pieces cut by the interval's ends are solved again. */
+class RangeExtrema {
+ public:
+  explicit RangeExtrema(const PiecewisePolynomial& f) : f_(&f) {
+    const std::vector<double>& k = f.knots();
+    whole_.reserve(f.numPieces());
+    for (std::size_t i = 0; i < f.numPieces(); ++i)
+      whole_.push_back(f.pieces()[i].extrema(0.0, k[i + 1] - k[i]));
+  }
+
+  /** (min, max) over [ta, tb] ∩ [start, end]. */
+  std::pair<double, double> operator()(double ta, double tb) const {
+    const std::vector<double>& k = f_->knots();
+    const double lo = std::clamp(ta, k.front(), k.back());
+    const double hi = std::clamp(tb, k.front(), k.back());
+    double mn = kInf, mx = -kInf;
+    const std::size_t i0 =
+        static_cast<std::size_t>(std::lower_bound(k.begin() + 1, k.end(), lo) - (k.begin() + 1));
+    for (std::size_t i = i0; i < whole_.size() && k[i] <= hi; ++i) {
+      const double a = std::max(lo, k[i]), b = std::min(hi, k[i + 1]);
+      if (a > b) continue;
+      const Extrema e =
+          (a == k[i] && b == k[i + 1]) ? whole_[i] : f_->pieces()[i].extrema(a - k[i], b - k[i]);
+      mn = std::min(mn, e.min);
+      mx = std::max(mx, e.max);
+    }
+    return {mn, mx};
+  }
+
+ private:
+  const PiecewisePolynomial* f_;
+  std::vector<Extrema> whole_;
+};
+
 class Certifier {
  public:
   Certifier(const Plan& plan, const RobotModel& model, const CollisionModel& cm,
@@ -312,6 +348,9 @@ class Certifier {
         certified_(pairs.size()),
         relative_(pairs.size()),
         hull_gap_(pairs.size(), kInf) {
+    for (std::size_t i = 0; i < plan.jointNames().size(); ++i)
+      joint_range_.emplace_back(plan.joint(i));
+    for (int c = 0; c < 3; ++c) base_range_.emplace_back(plan.basePosition(c));
     acc_.resize(pairs.size());
     for (std::size_t p = 0; p < pairs.size(); ++p)
       if (pairs[p].kind == CheckKind::SelfCollision)
@@ -421,16 +460,16 @@ class Certifier {
     const std::size_t nj = plan_.jointNames().size();
     excursion_.assign(model_.joints().size(), 0.0);
     for (std::size_t i = 0; i < nj; ++i) {
-      const Extrema e = plan_.joint(i).extrema(ta, tb);
+      const auto [lo, hi] = joint_range_[i](ta, tb);
       const double qm = s.q[static_cast<Eigen::Index>(i)];
       excursion_[static_cast<std::size_t>(model_.jointOfQ(map_.q_of_plan_joint[i]))] =
-          std::max(std::abs(e.max - qm), std::abs(e.min - qm));
+          std::max(std::abs(hi - qm), std::abs(lo - qm));
     }
     double base_sq = 0;
     for (int c = 0; c < 3; ++c) {
-      const Extrema e = plan_.basePosition(c).extrema(ta, tb);
+      const auto [lo, hi] = base_range_[static_cast<std::size_t>(c)](ta, tb);
       const double pm = s.X_WB.translation()[c];
-      base_sq += std::pow(std::max(std::abs(e.max - pm), std::abs(e.min - pm)), 2);
+      base_sq += std::pow(std::max(std::abs(hi - pm), std::abs(lo - pm)), 2);
     }
     const double base_shift = std::sqrt(base_sq);
     const double base_turn = plan_.maxBaseAngularSpeed(ta, tb) * std::max(tm - ta, tb - tm);
@@ -743,6 +782,7 @@ class Certifier {
   std::vector<std::vector<std::pair<int, double>>> relative_;      ///< self pairs: relativeJoints()
   /** Per pair: the largest (mesh − hull distance) seen so far, m; infinite before the first. */
   std::vector<double> hull_gap_;
+  std::vector<RangeExtrema> joint_range_, base_range_;  ///< per plan joint; base x, y, z
   std::vector<Accumulator> acc_;
   std::vector<Eigen::Isometry3d> X_WL_;
   std::vector<double> excursion_, mu_;
