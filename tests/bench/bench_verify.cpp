@@ -9,7 +9,10 @@
 // (c) is measured on every kNaiveStride-th sample and its time extrapolated to all samples
 // (manual time = measured time x samples / measured samples); its label says so.
 // BM_VerifyStages runs the stages of verify() one by one and reports their times and the
-// certification's per-stage counts as counters (one iteration per repetition).
+// certification's per-stage counts as counters (one iteration per repetition). The link
+// geometry (BVHs, hulls) is cached per process after the first verify() of a model: every
+// iteration of (a) after the first gets it from the cache; model_cold_ms is what building it
+// costs without the cache (the first verify() of a model in a process pays it once).
 // Run:
 //   clearstep_bench_verify --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include "certify.h"
@@ -268,7 +271,11 @@ void BM_VerifyStages(benchmark::State& state) {
   for (auto _ : state) {
     VerificationReport report;
     detail::CertificationResult cert;
-    const double t_model = seconds([&] {
+    const double t_model_cold = seconds([&] {
+      const detail::CollisionModel cm = detail::buildCollisionModelUncached(model, F.scene);
+      benchmark::DoNotOptimize(cm);
+    });
+    const double t_model = seconds([&] {  // the link bodies come from the process's cache
       const detail::CollisionModel cm = detail::buildCollisionModel(model, F.scene);
       benchmark::DoNotOptimize(cm);
     });
@@ -292,6 +299,7 @@ void BM_VerifyStages(benchmark::State& state) {
     const detail::CertifyStats& s = cert.stats;
     auto ms = [](double v) { return 1e3 * v; };
     state.counters["model_ms"] = ms(t_model);
+    state.counters["model_cold_ms"] = ms(t_model_cold);
     state.counters["certify_ms"] = ms(t_cert);
     state.counters["limits_ms"] = ms(t_limits);
     state.counters["balance_ms"] = ms(t_balance);

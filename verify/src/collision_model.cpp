@@ -1,6 +1,8 @@
 #include "collision_model.h"
 
+#include <algorithm>
 #include <cstdio>
+#include <mutex>
 #include <stdexcept>
 
 namespace clearstep::detail {
@@ -47,20 +49,80 @@ BodyGeometry makeBody(std::string name, int link, TriangleMesh mesh) {
   return b;
 }
 
-}  // namespace
+/** The link bodies of a model and which link each belongs to. */
+struct LinkBodies {
+  std::vector<BodyGeometry> links;
+  std::vector<int> body_of_link;
+};
 
-CollisionModel buildCollisionModel(const RobotModel& model, const Scene& scene) {
-  CollisionModel cm;
+LinkBodies buildLinkBodies(const RobotModel& model) {
+  LinkBodies out;
   const std::size_t n_links = model.links().size();
-  cm.body_of_link.assign(n_links, -1);
+  out.body_of_link.assign(n_links, -1);
   for (std::size_t l = 0; l < n_links; ++l) {
     const Link& link = model.links()[l];
     if (link.collision.empty()) continue;
     TriangleMesh mesh;
     for (const LinkGeometry& g : link.collision) append(mesh, transformed(*g.mesh, g.X_LG));
-    cm.body_of_link[l] = static_cast<int>(cm.links.size());
-    cm.links.push_back(makeBody(link.name, static_cast<int>(l), std::move(mesh)));
+    out.body_of_link[l] = static_cast<int>(out.links.size());
+    out.links.push_back(makeBody(link.name, static_cast<int>(l), std::move(mesh)));
   }
+  return out;
+}
+
+/** Everything the link bodies depend on, byte for byte: link names, and each collision mesh's
+ *  vertices, triangles and pose (so equal keys mean equal geometry; no hash to collide). */
+std::string linkBodiesKey(const RobotModel& model) {
+  std::string key = model.name();
+  auto bytes = [&key](const void* data, std::size_t n) {
+    key.append(static_cast<const char*>(data), n);
+  };
+  key += '\0';
+  for (const Link& link : model.links()) {
+    key += link.name;
+    key += '\0';
+    for (const LinkGeometry& g : link.collision) {
+      const std::size_t nv = g.mesh->vertices.size(), nt = g.mesh->triangles.size();
+      bytes(&nv, sizeof nv);
+      bytes(&nt, sizeof nt);
+      for (const Eigen::Vector3d& v : g.mesh->vertices) bytes(v.data(), 3 * sizeof(double));
+      for (const auto& t : g.mesh->triangles) bytes(t.data(), sizeof t);
+      bytes(g.X_LG.matrix().data(), 16 * sizeof(double));
+    }
+    key += '\1';
+  }
+  return key;
+}
+
+std::shared_ptr<const LinkBodies> cachedLinkBodies(const RobotModel& model) {
+  constexpr std::size_t kModels = 4;
+  static std::mutex mutex;
+  static std::vector<std::pair<std::string, std::shared_ptr<const LinkBodies>>> cache;
+  std::string key = linkBodiesKey(model);
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    for (std::size_t i = 0; i < cache.size(); ++i)
+      if (cache[i].first == key) {
+        auto hit = cache[i].second;
+        std::rotate(cache.begin(), cache.begin() + static_cast<std::ptrdiff_t>(i),
+                    cache.begin() + static_cast<std::ptrdiff_t>(i) + 1);  // most recent first
+        return hit;
+      }
+  }
+  // Built outside the lock (two threads may both build the same model: harmless).
+  auto built = std::make_shared<const LinkBodies>(buildLinkBodies(model));
+  std::lock_guard<std::mutex> lock(mutex);
+  cache.insert(cache.begin(), {std::move(key), built});
+  if (cache.size() > kModels) cache.pop_back();
+  return built;
+}
+
+CollisionModel finishCollisionModel(const RobotModel& model, const Scene& scene,
+                                    const LinkBodies& bodies) {
+  CollisionModel cm;
+  const std::size_t n_links = model.links().size();
+  cm.links = bodies.links;
+  cm.body_of_link = bodies.body_of_link;
   if (cm.links.empty())
     throw std::invalid_argument("buildCollisionModel(): model '" + model.name() +
                                 "' has no collision geometry");
@@ -91,6 +153,16 @@ CollisionModel buildCollisionModel(const RobotModel& model, const Scene& scene) 
     cm.lever_base[l] = chain + r;
   }
   return cm;
+}
+
+}  // namespace
+
+CollisionModel buildCollisionModel(const RobotModel& model, const Scene& scene) {
+  return finishCollisionModel(model, scene, *cachedLinkBodies(model));
+}
+
+CollisionModel buildCollisionModelUncached(const RobotModel& model, const Scene& scene) {
+  return finishCollisionModel(model, scene, buildLinkBodies(model));
 }
 
 }  // namespace clearstep::detail

@@ -47,7 +47,14 @@ struct CollisionModel {
   std::vector<double> lever_base;
 };
 
-/** @throws std::invalid_argument when the model has no collision geometry. */
+/** @throws std::invalid_argument when the model has no collision geometry.
+ *  The link bodies (BVHs, hulls: most of the cost) are kept for the last few models built in
+ *  this process (keyed by the model's name, link names and the bytes of every collision mesh
+ *  and its pose, so a changed or different model never gets another's geometry) and shared,
+ *  read-only, by later calls; the obstacles and lever arms are built each time. */
 CollisionModel buildCollisionModel(const RobotModel& model, const Scene& scene);
+
+/** buildCollisionModel() without the cache (for the benchmark's cold figure). */
+CollisionModel buildCollisionModelUncached(const RobotModel& model, const Scene& scene);
 
 }  // namespace clearstep::detail
