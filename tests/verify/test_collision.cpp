@@ -171,6 +171,26 @@ TEST(ExactCheck, PointInMesh) {
   EXPECT_FALSE(detail::exactPointInMesh({2.0, 0.0, 0.51}, ball, X));
 }
 
+TEST(CollisionEngine, TheLinkGeometryCacheNeverServesAnotherModelsGeometry) {
+  // Same robot name, same link names, same mesh pose: only the mesh differs (by 1e-12 m in one
+  // vertex, then by size). Each build must carry its own model's mesh.
+  const TriangleMesh small = makeBox({0.02, 0.02, 0.02}), big = makeBox({0.2, 0.2, 0.2});
+  TriangleMesh nudged_mesh = small;
+  nudged_mesh.vertices[0].x() += 1e-12;
+  const TriangleMesh& nudged = nudged_mesh;
+  const Scene empty;
+  for (int round = 0; round < 2; ++round)  // the second round is served from the cache
+    for (const TriangleMesh* m : {&small, &big, &nudged}) {
+      const RobotModel model = oneBodyRobot(*m);
+      const CollisionModel cm = detail::buildCollisionModel(model, empty);
+      ASSERT_EQ(cm.links.size(), 1u);
+      EXPECT_EQ(cm.links[0].mesh.vertices, m->vertices) << "round " << round;
+      const CollisionModel fresh = detail::buildCollisionModelUncached(model, empty);
+      EXPECT_EQ(cm.links[0].sphere_radius, fresh.links[0].sphere_radius);
+      EXPECT_EQ(cm.links[0].hull_vertices, fresh.links[0].hull_vertices);
+    }
+}
+
 // ---- certification --------------------------------------------------------------------------
 
 TEST(Certification, TunnellingThroughThinWallIsFound) {
