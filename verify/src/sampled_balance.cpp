@@ -69,6 +69,25 @@ std::vector<Eigen::Vector3d> linkComs(const RobotModel& model,
   return p;
 }
 
+/** What the ZMP needs of the robot at one instant: link poses, CoMs and angular momenta. */
+struct Instant {
+  std::vector<Eigen::Isometry3d> X_WL;
+  std::vector<Eigen::Vector3d> w_WL, p_com, L;
+};
+
+void evaluate(const Plan& plan, const RobotModel& model, const PlanModelMap& map, double t,
+              Instant& out) {
+  posesAndSpins(plan, model, map, t, out.X_WL, out.w_WL);
+  out.p_com = linkComs(model, out.X_WL);
+  out.L = angularMomenta(model, out.X_WL, out.w_WL);
+}
+
+/** The multibody ZMP and CoM from link CoMs at t (p_t) and at tc - h, tc, tc + h, and angular
+ *  momenta at tc ± h (central differences). */
+BalanceState zmpFromStencil(const RobotModel& model, const std::vector<Eigen::Vector3d>& p_t,
+                            const Instant& before, const Instant& c, const Instant& after,
+                            double h);
+
 BalanceState balanceImpl(const Plan& plan, const RobotModel& model, const PlanModelMap& map,
                          double t, double h, std::vector<Eigen::Isometry3d>& X_WL) {
   if (!std::isfinite(h) || !(h > 0))
@@ -79,21 +98,18 @@ BalanceState balanceImpl(const Plan& plan, const RobotModel& model, const PlanMo
   h = std::min(h, 0.5 * (t1 - t0));
   const double tc = std::clamp(t, t0 + h, t1 - h);  // stencil centre, inside the plan
 
-  std::vector<Eigen::Isometry3d> X_m, X_c, X_p;
-  std::vector<Eigen::Vector3d> w_m, w_c, w_p;
-  posesAndSpins(plan, model, map, t, X_WL, w_c);
-  posesAndSpins(plan, model, map, tc - h, X_m, w_m);
-  posesAndSpins(plan, model, map, tc + h, X_p, w_p);
-  if (tc == t) {
-    X_c = X_WL;
-  } else {
-    posesAndSpins(plan, model, map, tc, X_c, w_c);
-  }
-  const std::vector<Eigen::Vector3d> p_t = linkComs(model, X_WL), p_m = linkComs(model, X_m),
-                                     p_c = linkComs(model, X_c), p_p = linkComs(model, X_p);
-  const std::vector<Eigen::Vector3d> L_m = angularMomenta(model, X_m, w_m),
-                                     L_p = angularMomenta(model, X_p, w_p);
+  Instant at_t, m, c, p;
+  evaluate(plan, model, map, t, at_t);
+  evaluate(plan, model, map, tc - h, m);
+  evaluate(plan, model, map, tc + h, p);
+  if (tc != t) evaluate(plan, model, map, tc, c);
+  X_WL = at_t.X_WL;
+  return zmpFromStencil(model, at_t.p_com, m, tc == t ? at_t : c, p, h);
+}
 
+BalanceState zmpFromStencil(const RobotModel& model, const std::vector<Eigen::Vector3d>& p_t,
+                            const Instant& before, const Instant& c, const Instant& after,
+                            double h) {
   // Multibody ZMP (Kajita, Hirukawa, Harada, Yokoi, "Introduction to Humanoid Robotics",
   // Springer 2014, ch. 3, the ZMP of a multibody system; also Vukobratović and Borovac 2004):
   //   p_x = (Σ m_i (z̈_i + g) x_i − Σ m_i z_i ẍ_i − Σ L̇_iy) / Σ m_i (z̈_i + g)
@@ -106,8 +122,8 @@ BalanceState balanceImpl(const Plan& plan, const RobotModel& model, const PlanMo
   Eigen::Vector3d com = Eigen::Vector3d::Zero();
   for (std::size_t l = 0; l < model.links().size(); ++l) {
     const double m = model.links()[l].inertial.mass;
-    const Eigen::Vector3d a = (p_p[l] - 2.0 * p_c[l] + p_m[l]) / (h * h);
-    const Eigen::Vector3d dL = (L_p[l] - L_m[l]) / (2.0 * h);
+    const Eigen::Vector3d a = (after.p_com[l] - 2.0 * c.p_com[l] + before.p_com[l]) / (h * h);
+    const Eigen::Vector3d dL = (after.L[l] - before.L[l]) / (2.0 * h);
     const Eigen::Vector3d& r = p_t[l];
     const double fz = m * (a.z() + kGravity);
     b.vertical_force += fz;
@@ -235,8 +251,34 @@ void checkBalance(const Plan& plan, const RobotModel& model, const RobotProfile&
   out.reserve(samples.size());
   support.reserve(samples.size());
   std::vector<Eigen::Isometry3d> X_WL;
-  for (double t : samples) {
-    const BalanceState b = balanceImpl(plan, model, map, t, h, X_WL);
+  // When a sample's neighbours lie exactly h before and after it (bitwise: the stencil times
+  // balanceAt() would evaluate), their instants are the stencil: each instant is evaluated
+  // once, not three times. The result is the same as balanceAt()'s.
+  const double t0 = plan.startTime(), t1 = plan.endTime();
+  const double h_used = std::min(h, 0.5 * (t1 - t0));
+  Instant prev, cur, next;
+  bool rolling = false;  // the previous sample used its stencil: prev, cur, next are at t_k-1..k+1
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    const double t = samples[k];
+    const bool stencil = k > 0 && k + 1 < samples.size() && samples[k - 1] == t - h_used &&
+                         samples[k + 1] == t + h_used && t - h_used >= t0 && t + h_used <= t1;
+    BalanceState b;
+    if (stencil) {
+      if (rolling) {  // the previous sample's centre and right instants are this one's left, centre
+        std::swap(prev, cur);
+        std::swap(cur, next);
+      } else {
+        evaluate(plan, model, map, t - h_used, prev);
+        evaluate(plan, model, map, t, cur);
+      }
+      evaluate(plan, model, map, t + h_used, next);
+      rolling = true;
+      b = zmpFromStencil(model, cur.p_com, prev, cur, next, h_used);
+      X_WL = cur.X_WL;
+    } else {
+      b = balanceImpl(plan, model, map, t, h, X_WL);
+      rolling = false;
+    }
     const Support sup = plan.support()[plan.supportIndexAt(t)].support;
     const std::vector<Eigen::Vector2d> hull = convexHull2d(soleCorners(model, profile, X_WL, sup));
     BalanceSample s;
