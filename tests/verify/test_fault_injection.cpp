@@ -145,5 +145,25 @@ TEST_F(FaultInjection, NaNHullDistanceIsNoBoundAndTheMeshQueryDecides) {
   EXPECT_GE(g_mesh_queries.load(), 1) << "the NaN hull distance certified its pair";
 }
 
+TEST_F(FaultInjection, ASpentWorkBudgetLeavesTheRestUndecidedNeverCertified) {
+  VerifyOptions options;
+  options.check_sagittal = false;
+  const Plan plan = test::standingPlan(*robot_, 0.3);
+  const Scene scene = test::boxAt(0.4, 0.05, 0.15);
+  const VerificationReport full = verify(plan, robot_->model, robot_->profile, scene, options);
+  ASSERT_EQ(full.verdict, Verdict::CertifiedSafe) << full.summary;
+  const int needed = g_hull_queries.load() + g_mesh_queries.load();
+  ASSERT_GT(needed, 10);
+  options.max_queries = 10;
+  const VerificationReport cut = verify(plan, robot_->model, robot_->profile, scene, options);
+  EXPECT_EQ(cut.verdict, Verdict::Unknown) << cut.summary;
+  EXPECT_LT(cut.certified_fraction, 1.0);
+  ASSERT_FALSE(cut.undecided.empty());
+  EXPECT_NE(cut.undecided.front().detail.find("max_queries"), std::string::npos)
+      << cut.undecided.front().detail;
+  options.max_queries = 0;
+  EXPECT_THROW(verify(plan, robot_->model, robot_->profile, scene, options), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace clearstep

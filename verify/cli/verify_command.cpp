@@ -130,6 +130,10 @@ void addVerifyOptions(CLI::App& cmd, VerifyOptions& o, const std::string& prefix
   cmd.add_option("--max-samples", o.max_samples,
                  "Refuse plans needing more samples than this (duration / sample period)")
       ->capture_default_str();
+  cmd.add_option("--max-queries", o.max_queries,
+                 "Work budget: at most this many distance queries per thread; what is left "
+                 "unfinished is undecided (verdict unknown)")
+      ->capture_default_str();
   cmd.add_flag("--allow-missing-joints", o.allow_missing_joints,
                "Hold model joints the plan does not list at 0 (default: such a plan is bad input)");
 }

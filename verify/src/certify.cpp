@@ -552,6 +552,14 @@ class Certifier {
   void process(const Node& node, std::vector<Node>& stack) {
     ++nodes_;
     const double ta = node.ta, tb = node.tb, tm = 0.5 * (ta + tb);
+    auto budgetSpent = [&](int p) {  // then what is left of pair p here stays undecided
+      if (queries_ < opt_.max_queries) return false;
+      markUndecided(p, tm, 0.0, nullptr,
+                    "work budget of " + std::to_string(opt_.max_queries) +
+                        " distance queries (max_queries) spent before [" + fmt(ta, 9) + ", " +
+                        fmt(tb, 9) + "] s was certified");
+      return true;
+    };
     const PlanState s = plan_.state(tm);
     {
       ScopedTimer timer(stats_.fk_s, time_stages_);
@@ -568,6 +576,7 @@ class Certifier {
       const double span = overlap(ta, tb, spec.spans);
       if (span <= 0) continue;  // not checked here
       ++stats_.pair_visits;
+      if (budgetSpent(p)) continue;
       const bool active = inSpans(tm, spec.spans);
       const BodyGeometry& A = cm_.links[static_cast<std::size_t>(spec.body_a)];
       const Eigen::Isometry3d& X_A = X_WL_[static_cast<std::size_t>(A.link)];
@@ -606,6 +615,7 @@ class Certifier {
       if (!B) {  // floor
         int vi = -1;
         ++stats_.floor_queries;
+        ++queries_;
         d = floorDistance(A, X_A, &vi);
         if (vi >= 0) {
           bd.p_WA = X_A * A.hull_vertices[static_cast<std::size_t>(vi)];
@@ -650,6 +660,7 @@ class Certifier {
           {
             ScopedTimer timer(stats_.hull_s, time_stages_);
             ++stats_.hull_queries;
+            ++queries_;
             dh = hullDistanceLowerBound(A, X_A, *B, X_B);
           }
           if (dh > need) {
@@ -670,6 +681,7 @@ class Certifier {
           {
             ScopedTimer timer(stats_.mesh_s, time_stages_);
             ++stats_.mesh_queries;
+            ++queries_;
             bd = meshDistanceFcl(A, X_A, *B, X_B);
           }
           if (dh >= 0) gap = std::isinf(gap) ? bd.distance - dh : std::max(gap, bd.distance - dh);
@@ -790,6 +802,7 @@ class Certifier {
   std::vector<Violation> undecided_;
   ExactCheckStats exact_;
   std::size_t nodes_ = 0;
+  std::size_t queries_ = 0;  ///< floor, hull and mesh queries so far (the work budget)
   CertifyStats stats_;
 };
 

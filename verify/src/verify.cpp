@@ -122,6 +122,9 @@ void VerifyOptions::validate() const {
   if (max_samples < 2)
     throw std::invalid_argument("VerifyOptions::validate(): max_samples = " +
                                 std::to_string(max_samples) + " must be >= 2");
+  if (max_queries < 1)
+    throw std::invalid_argument("VerifyOptions::validate(): max_queries = " +
+                                std::to_string(max_queries) + " must be >= 1");
   if (threads < 1 || threads > 256)
     throw std::invalid_argument("VerifyOptions::validate(): threads = " + std::to_string(threads) +
                                 " must be in [1, 256]");
