@@ -110,6 +110,7 @@ void validateStepOverOptions(const StepOverOptions& o) {
   nonNegative("min_knee_flexion", o.min_knee_flexion);
   positive("waist_lowering_step", o.waist_lowering_step);
   nonNegative("min_waist_height", o.min_waist_height);
+  nonNegative("swing_fold_max_raise", o.swing_fold_max_raise);
   positive("step_reduction", o.step_reduction);
   nonNegative("sagittal_clearance", o.sagittal_clearance);
   nonNegative("sagittal_buffer", o.sagittal_buffer);
@@ -248,6 +249,8 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
   std::array<double, 2> swing_raise = {0.0, 0.0};  // front, rear (swing_raise_step)
   // StepOverOptions::phase3_waist_lift, lowered in steps when it stretches a Phase 3 leg.
   double lift3 = o.phase3_waist_lift;
+  // StepOverOptions::swing_fold_max_raise: how much higher than its start the waist now starts.
+  double fold_raise = 0;
   double raise_s_l = s_l;  // the step length the raises belong to
   std::string last_failure;
   for (;;) {
@@ -267,7 +270,10 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
     const std::string step_text = "s_l = " + fmt(s_l) + " m, x_o = " + fmt(x_o) + " m";
 
     // Step 11: IK at the two Phase 2 end configurations; lower the waist on failure.
-    double z = std::isnan(o.initial_waist_height) ? S.waist_height_eq5 : o.initial_waist_height;
+    const double z_start =
+        (std::isnan(o.initial_waist_height) ? S.waist_height_eq5 : o.initial_waist_height) +
+        fold_raise;
+    double z = z_start;
     Eigen::Vector3d p1, p4, p1p, p4p;
     for (;;) {
       p1 = Eigen::Vector3d(0.0, motion.rear_y, z);
@@ -422,6 +428,21 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
         log.push_back({tried + raise_text + ", Phase 3 waist lift " + fmt(lift3) + " m", f.message,
                        "step 10: Phase 3 waist lift " + fmt(lift3) + " -> " + fmt(lower) + " m"});
         lift3 = lower;
+        continue;
+      }
+      // Step 11 decision (StepOverOptions::swing_fold_max_raise): the swing leg of Phase 1 or 3
+      // past a joint limit starts the waist higher before the step is shrunk.
+      const bool swing_leg = (f.part == detail::kPhase1 && f.where == front_leg.name + " leg") ||
+                             (f.part == detail::kPhase3 && f.where == rear_leg.name + " leg");
+      // Not once step 11 has lowered the waist below its start: that is as high as the Phase 2
+      // end configurations allow, and a higher start would come down to it again.
+      if (f.beyond_limits && swing_leg && z >= z_start &&
+          fold_raise + o.waist_lowering_step <= o.swing_fold_max_raise + 1e-12) {
+        fold_raise += o.waist_lowering_step;
+        log.push_back({tried + raise_text + (raise > 0 ? ", p0 raised " + fmt(raise) + " m" : ""),
+                       f.message,
+                       "step 11: the swing leg folds past its limits: the waist starts " +
+                           fmt(fold_raise) + " m higher"});
         continue;
       }
       // Step 12 decision (StepOverOptions::swing_raise_step): a collision of the swing leg of

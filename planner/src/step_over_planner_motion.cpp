@@ -77,6 +77,7 @@ Failure solveLegAt(const CheckContext& ctx, const LegData& leg, const Eigen::Vec
   }
   if (!beyond.empty()) {
     if (f.kind == FailKind::None) f.kind = FailKind::Ik;
+    f.beyond_limits = true;
     f.message = "leg IK: the " + leg.name + " leg is outside its joint limits at " + at(t, part) +
                 ": " + beyond;
     return f;

@@ -69,8 +69,9 @@ struct Failure {
   FailKind kind = FailKind::None;
   double t = 0;
   int part = 0;
-  std::string where;    ///< "right shank", "left leg", ...
-  std::string message;  ///< full description for the log
+  std::string where;           ///< "right shank", "left leg", ...
+  std::string message;         ///< full description for the log
+  bool beyond_limits = false;  ///< a leg joint outside its limits (IK solved, out of range)
   explicit operator bool() const { return kind != FailKind::None; }
 };
 

@@ -132,17 +132,18 @@ TEST_F(FaultInjection, ExceptionInAHullDistanceQueryMakesTheVerdictUnknown) {
 }
 
 TEST_F(FaultInjection, NaNHullDistanceIsNoBoundAndTheMeshQueryDecides) {
-  // Without a fault the hull bounds certify every pair the spheres do not: no mesh query.
   VerificationReport r = run(Fault::None, DistanceQuery::Hull);
   ASSERT_EQ(r.verdict, Verdict::CertifiedSafe) << r.summary;
-  ASSERT_EQ(g_mesh_queries.load(), 0);
+  const int mesh_without_fault = g_mesh_queries.load();
   // A NaN hull distance is taken as no bound (0), not as clear: that pair's node then needs a
-  // mesh query, which certifies it (the plan is clear, so CertifiedSafe is right here).
+  // mesh query, which certifies it (the plan is clear, so CertifiedSafe is right here). Taken
+  // as clear, the pair would be certified by it with no mesh query at all.
   g_hull_queries = g_mesh_queries = 0;
   r = run(Fault::NaN, DistanceQuery::Hull);
   EXPECT_EQ(g_injected.load(), 1);
   EXPECT_EQ(r.verdict, Verdict::CertifiedSafe) << r.summary;
-  EXPECT_GE(g_mesh_queries.load(), 1) << "the NaN hull distance certified its pair";
+  EXPECT_GT(g_mesh_queries.load(), mesh_without_fault)
+      << "the NaN hull distance certified its pair";
 }
 
 TEST_F(FaultInjection, ASpentWorkBudgetLeavesTheRestUndecidedNeverCertified) {

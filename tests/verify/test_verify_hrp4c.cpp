@@ -168,18 +168,15 @@ TEST(VerifyHrp4c, AJointOneDegreePastItsLimitFor63MsIsUnsafeAndNamed) {
 }
 
 /** The planner's step over a 50 x 50 mm box on HRP-4C with the committed feasibility table
- *  (meshes/hrp4c/feasibility.json), planned once. Planner defaults except the starting waist
- *  height: from eq. (5)'s 0.674 m the swing leg leaves its joint limits in Phase 1 (R_HIP_P
- *  below -1.3439 rad) and shrinking the step cannot help (the step is already the shortest the
- *  margins allow); from 0.71 m the planner lowers the waist to 0.705 m (the left knee's 15 deg
- *  minimum flexion) and the plan passes its own checks. */
+ *  (meshes/hrp4c/feasibility.json) and every planner default, planned once. From eq. (5)'s
+ *  waist the swing leg leaves its joint limits in Phase 1 (R_HIP_P below -1.3439 rad), and
+ *  shrinking the step cannot help (it is already the shortest the margins allow); the planner
+ *  starts the waist higher (StepOverOptions::swing_fold_max_raise) until the plan passes. */
 const PlanResult& plannedStepOver() {
   static const PlanResult result = [] {
     const FeasibilityLookup lookup = feasibilityLookup(
         readFeasibilityTable(std::string(CLEARSTEP_MESHES_DIR) + "/hrp4c/feasibility.json"));
-    StepOverOptions o;
-    o.initial_waist_height = 0.71;
-    return planStepOver(Obstacle{0.05, 0.05, 1.0}, hrp4c().model, hrp4c().profile, lookup, o);
+    return planStepOver(Obstacle{0.05, 0.05, 1.0}, hrp4c().model, hrp4c().profile, lookup);
   }();
   return result;
 }
@@ -228,6 +225,13 @@ TEST(VerifyHrp4c, PlannedStepOverABox50x50IsCertifiedSafe) {
   ASSERT_TRUE(r.feasible) << r.reason;
   const Plan& plan = *r.plan;
   ASSERT_TRUE(plan.obstacle.has_value() && plan.obstacle_x.has_value());
+  // The waist started higher than eq. (5)'s because the swing leg folded past its limits.
+  bool raised = false;
+  for (const PlanAttempt& a : r.log)
+    raised |= a.change.find("swing leg folds") != std::string::npos;
+  EXPECT_TRUE(raised);
+  ASSERT_TRUE(plan.parameters.has_value());
+  EXPECT_GT(plan.parameters->waist_height, r.summary.waist_height_eq5);
   // It is a step over: both feet start before the near face and end beyond the far face.
   const RobotModel& m = hrp4c().model;
   for (const LegProfile* leg : {&hrp4c().profile.right_leg, &hrp4c().profile.left_leg}) {

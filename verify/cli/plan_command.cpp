@@ -241,6 +241,10 @@ void addPlannerOptions(CLI::App& cmd, PlannerArgs& a, bool with_obstacle) {
       ->capture_default_str();
   cmd.add_option("--min-waist", o.min_waist_height, "Step 11: lowest waist height, m")
       ->capture_default_str();
+  cmd.add_option("--swing-fold-raise", o.swing_fold_max_raise,
+                 "Step 11: a swing leg past its joint limits starts the waist up to this much "
+                 "higher (waist-step at a time) before the step shrinks, m (0: off)")
+      ->capture_default_str();
   cmd.add_option("--step-reduction", o.step_reduction, "Step 12: step shrinking per try, m")
       ->capture_default_str();
   cmd.add_option("--clearance", o.sagittal_clearance,

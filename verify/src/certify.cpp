@@ -347,7 +347,8 @@ class Certifier {
         witness_(pairs.size(), {0, 0}),
         certified_(pairs.size()),
         relative_(pairs.size()),
-        hull_gap_(pairs.size(), kInf) {
+        hull_gap_(pairs.size(), kInf),
+        closest_hull_(pairs.size(), {0.0, kInf}) {
     for (std::size_t i = 0; i < plan.jointNames().size(); ++i)
       joint_range_.emplace_back(plan.joint(i));
     for (int c = 0; c < 3; ++c) base_range_.emplace_back(plan.basePosition(c));
@@ -382,6 +383,7 @@ class Certifier {
       stack.pop_back();
       process(node, stack);
     }
+    measureClosestHullInstants();
     CertificationResult out;
     out.nodes = nodes_;
     stats_.nodes = nodes_;
@@ -423,6 +425,37 @@ class Certifier {
   }
 
  private:
+  /** The mesh queries skipped at wide nodes, and hull bounds that certified the rest, can leave
+   *  a pair's closest approach unmeasured: its min_distance would then come from some far
+   *  instant. For each pair whose smallest hull distance at a queried instant is below its
+   *  smallest measured mesh distance, measure the mesh distance at that instant (recorded like
+   *  any query; it decides nothing: certification is done). */
+  void measureClosestHullInstants() {
+    for (std::size_t p = 0; p < pairs_.size(); ++p) {
+      const auto [t, dh] = closest_hull_[p];
+      PairResult& r = acc_[p].result;
+      if (!(dh < r.min_distance - 1e-4)) continue;
+      const PairSpec& spec = pairs_[p];
+      if (spec.kind == CheckKind::Floor) continue;
+      const PlanState s = plan_.state(t);
+      forwardKinematics(model_, s.X_WB, modelConfiguration(map_, s, model_.nq()), X_WL_);
+      const BodyGeometry& A = cm_.links[static_cast<std::size_t>(spec.body_a)];
+      const BodyGeometry& B = spec.kind == CheckKind::SelfCollision
+                                  ? cm_.links[static_cast<std::size_t>(spec.body_b)]
+                                  : cm_.obstacles[static_cast<std::size_t>(spec.body_b)];
+      const Eigen::Isometry3d X_B = spec.kind == CheckKind::SelfCollision
+                                        ? X_WL_[static_cast<std::size_t>(B.link)]
+                                        : Eigen::Isometry3d::Identity();
+      try {
+        const BodyDistance bd = meshDistanceFcl(A, X_WL_[static_cast<std::size_t>(A.link)], B, X_B);
+        ++stats_.mesh_queries;
+        record(static_cast<int>(p), t, bd.distance, &bd);
+      } catch (...) {
+        // No measurement: min_distance stays what the queries saw (nothing is decided here).
+      }
+    }
+  }
+
   /** The joints whose motion changes the relative pose of links a and b: those on the paths
    *  from a and from b up to their lowest common ancestor link (whose own parent joint, and the
    *  floating base, move both alike), each with the lever arm to the link on its side (1 for a
@@ -663,6 +696,8 @@ class Certifier {
             ++queries_;
             dh = hullDistanceLowerBound(A, X_A, *B, X_B);
           }
+          if (active && dh >= 0 && dh < closest_hull_[static_cast<std::size_t>(p)].second)
+            closest_hull_[static_cast<std::size_t>(p)] = {tm, dh};
           if (dh > need) {
             ++stats_.hull_certified;
             certify(dh);
@@ -794,6 +829,8 @@ class Certifier {
   std::vector<std::vector<std::pair<int, double>>> relative_;      ///< self pairs: relativeJoints()
   /** Per pair: the largest (mesh − hull distance) seen so far, m; infinite before the first. */
   std::vector<double> hull_gap_;
+  /** Per pair: the queried instant of its smallest hull distance, and that distance (m). */
+  std::vector<std::pair<double, double>> closest_hull_;
   std::vector<RangeExtrema> joint_range_, base_range_;  ///< per plan joint; base x, y, z
   std::vector<Accumulator> acc_;
   std::vector<Eigen::Isometry3d> X_WL_;

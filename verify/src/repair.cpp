@@ -42,11 +42,21 @@ const Violation* decidingProblem(const VerificationReport& report) {
   return nullptr;
 }
 
-/** Smallest distance - margin over the checked pairs, m. */
+/** Smallest distance - margin over the obstacle and self-collision pairs whose distance was
+ *  measured (queried at least once), m; if there is none, over all pairs. Left out: a pair
+ *  certified by bounds alone, whose min_distance is its certified lower bound, which
+ *  certification makes just exceed the margin whatever the real distance (a head 1 m from a
+ *  foot can show 6 mm), and the floor pairs, where a swing sole touches the floor at every
+ *  lift-off and touch-down by design (always floor_tolerance_m): as a measure of a plan either
+ *  would be noise. */
 double minClearance(const VerificationReport& report) {
-  double c = std::numeric_limits<double>::infinity();
-  for (const PairResult& p : report.pairs) c = std::min(c, p.min_distance - p.margin);
-  return c;
+  double measured = std::numeric_limits<double>::infinity(), any = measured;
+  for (const PairResult& p : report.pairs) {
+    any = std::min(any, p.min_distance - p.margin);
+    if (p.queries > 0 && p.kind != CheckKind::Floor)
+      measured = std::min(measured, p.min_distance - p.margin);
+  }
+  return std::isfinite(measured) ? measured : any;
 }
 
 }  // namespace

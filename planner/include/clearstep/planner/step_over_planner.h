@@ -199,6 +199,11 @@ struct StepOverOptions {
   /** Step 11: lowering stops (infeasible) below this waist height, m, or as soon as a knee
    *  would exceed its upper limit ("the height the knee bound allows"). */
   double min_waist_height = 0.30;
+  /** Step 11 **decision** (ours): when the swing leg of Phase 1 or 3 leaves its joint limits
+   *  (it folds too far: the hip flexes or the knee bends past its range), the waist starts
+   *  waist_lowering_step higher, up to this much above eq. (5)'s (or initial_waist_height),
+   *  before the step is shrunk: a higher waist unfolds the swing leg. 0 turns it off, m. */
+  double swing_fold_max_raise = 0.05;
 
   /** Step 12 **decision**: the step shrinks by this much per failed check, m. */
   double step_reduction = 0.01;

@@ -18,11 +18,11 @@
  * | step_length_m       | the final plan's s_l (empty when infeasible)                       |
  * | waist_height_m      | the final plan's waist height (empty when infeasible)              |
  * | obstacle_x_m        | the obstacle's near face (empty when infeasible)                   |
- * | min_clearance_m     | smallest (distance - margin) over all checked pairs (empty: no plan)|
- * | certified_fraction  | the final report's (empty: no plan)                                |
- * | attempts            | plan + verify rounds                                               |
- * | seconds             | wall time of the scenario                                          |
- * | reason              | the planner's reason (infeasible) or the verifier's summary        |
+ * | min_clearance_m     | smallest (distance - margin), queried obstacle/self pairs (empty: no
+ * plan)| | certified_fraction  | the final report's (empty: no plan) | | attempts            | plan
+ * + verify rounds                                               | | seconds             | wall time
+ * of the scenario                                          | | reason              | the planner's
+ * reason (infeasible) or the verifier's summary        |
  *
  * Numbers are written in their shortest round-trip form with '.' whatever the locale, so a file
  * read back gives the same doubles.

@@ -64,8 +64,11 @@ struct RepairAttempt {
   Verdict verdict = Verdict::Unknown;   ///< the verifier's (when planned)
   std::string verify_summary;           ///< the verifier's one-line summary
   std::string deciding_problem;         ///< e.g. "obstacle LLEG_LINK3 / obstacle at t = 7.162 s"
-  double min_clearance = 0;             ///< smallest (distance - margin) over the pairs, m
-  std::string change;                   ///< what the next attempt changes, or "none: why"
+  /** Smallest (distance - margin) over the obstacle and self pairs whose distance was queried,
+   *  m (a pair certified by bounds alone only knows a lower bound just above its margin; a
+   *  swing sole touches the floor at every lift-off). */
+  double min_clearance = 0;
+  std::string change;  ///< what the next attempt changes, or "none: why"
 };
 
 /** Options of repair(); units in the names. */

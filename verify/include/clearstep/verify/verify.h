@@ -56,7 +56,7 @@ struct VerifyOptions {
    *  hull and mesh) per worker thread. A plan that needs more (violent motion everywhere)
    *  ends with its unfinished intervals undecided, so the verdict is Unknown, instead of
    *  running for hours; the default 50 x 150 mm plan needs about 6100. */
-  std::size_t max_queries = 20'000'000;
+  std::size_t max_queries = 2'000'000;
   /** A plan that does not list every movable joint of the model is bad input (a joint it does
    *  not command has no known position). When true, such joints are held at 0 instead and the
    *  report lists each one in `sampled` as a note. */
