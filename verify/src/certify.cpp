@@ -428,13 +428,16 @@ class Certifier {
   /** The mesh queries skipped at wide nodes, and hull bounds that certified the rest, can leave
    *  a pair's closest approach unmeasured: its min_distance would then come from some far
    *  instant. For each pair whose smallest hull distance at a queried instant is below its
-   *  smallest measured mesh distance, measure the mesh distance at that instant (recorded like
-   *  any query; it decides nothing: certification is done). */
+   *  smallest measured mesh distance and within kMeasureWithin of its margin, measure the mesh
+   *  distance at that instant (recorded like any query; it decides nothing: certification is
+   *  done). Farther pairs keep the minimum of their queried instants: measuring them all took
+   *  about as long as the rest of the mesh queries on the default plan. */
   void measureClosestHullInstants() {
+    constexpr double kMeasureWithin = 0.05;  // m
     for (std::size_t p = 0; p < pairs_.size(); ++p) {
       const auto [t, dh] = closest_hull_[p];
       PairResult& r = acc_[p].result;
-      if (!(dh < r.min_distance - 1e-4)) continue;
+      if (!(dh < r.min_distance - 1e-4) || dh - r.margin > kMeasureWithin) continue;
       const PairSpec& spec = pairs_[p];
       if (spec.kind == CheckKind::Floor) continue;
       const PlanState s = plan_.state(t);

@@ -82,11 +82,12 @@ void evaluate(const Plan& plan, const RobotModel& model, const PlanModelMap& map
   out.L = angularMomenta(model, out.X_WL, out.w_WL);
 }
 
-/** The multibody ZMP and CoM from link CoMs at t (p_t) and at tc - h, tc, tc + h, and angular
- *  momenta at tc ± h (central differences). */
+/** The multibody ZMP and CoM from link CoMs at t (p_t) and at tc - h_minus, tc, tc + h_plus,
+ *  and angular momenta at tc - h_minus and tc + h_plus (three-point differences, exact for
+ *  quadratics; the central differences when h_minus = h_plus). */
 BalanceState zmpFromStencil(const RobotModel& model, const std::vector<Eigen::Vector3d>& p_t,
                             const Instant& before, const Instant& c, const Instant& after,
-                            double h);
+                            double h_minus, double h_plus);
 
 BalanceState balanceImpl(const Plan& plan, const RobotModel& model, const PlanModelMap& map,
                          double t, double h, std::vector<Eigen::Isometry3d>& X_WL) {
@@ -104,12 +105,12 @@ BalanceState balanceImpl(const Plan& plan, const RobotModel& model, const PlanMo
   evaluate(plan, model, map, tc + h, p);
   if (tc != t) evaluate(plan, model, map, tc, c);
   X_WL = at_t.X_WL;
-  return zmpFromStencil(model, at_t.p_com, m, tc == t ? at_t : c, p, h);
+  return zmpFromStencil(model, at_t.p_com, m, tc == t ? at_t : c, p, h, h);
 }
 
 BalanceState zmpFromStencil(const RobotModel& model, const std::vector<Eigen::Vector3d>& p_t,
                             const Instant& before, const Instant& c, const Instant& after,
-                            double h) {
+                            double h_minus, double h_plus) {
   // Multibody ZMP (Kajita, Hirukawa, Harada, Yokoi, "Introduction to Humanoid Robotics",
   // Springer 2014, ch. 3, the ZMP of a multibody system; also Vukobratović and Borovac 2004):
   //   p_x = (Σ m_i (z̈_i + g) x_i − Σ m_i z_i ẍ_i − Σ L̇_iy) / Σ m_i (z̈_i + g)
@@ -122,8 +123,10 @@ BalanceState zmpFromStencil(const RobotModel& model, const std::vector<Eigen::Ve
   Eigen::Vector3d com = Eigen::Vector3d::Zero();
   for (std::size_t l = 0; l < model.links().size(); ++l) {
     const double m = model.links()[l].inertial.mass;
-    const Eigen::Vector3d a = (after.p_com[l] - 2.0 * c.p_com[l] + before.p_com[l]) / (h * h);
-    const Eigen::Vector3d dL = (after.L[l] - before.L[l]) / (2.0 * h);
+    const Eigen::Vector3d a =
+        2.0 * ((after.p_com[l] - c.p_com[l]) / h_plus - (c.p_com[l] - before.p_com[l]) / h_minus) /
+        (h_minus + h_plus);
+    const Eigen::Vector3d dL = (after.L[l] - before.L[l]) / (h_minus + h_plus);
     const Eigen::Vector3d& r = p_t[l];
     const double fz = m * (a.z() + kGravity);
     b.vertical_force += fz;
@@ -251,29 +254,33 @@ void checkBalance(const Plan& plan, const RobotModel& model, const RobotProfile&
   out.reserve(samples.size());
   support.reserve(samples.size());
   std::vector<Eigen::Isometry3d> X_WL;
-  // When a sample's neighbours lie exactly h before and after it (bitwise: the stencil times
-  // balanceAt() would evaluate), their instants are the stencil: each instant is evaluated
-  // once, not three times. The result is the same as balanceAt()'s.
+  // When a sample's neighbours lie h before and after it (to 1e-9 h: the sample times are
+  // t0 + k * period, rounded), their instants are its stencil, with the three-point formulas
+  // for the spacings as they are: each instant is evaluated once, not three times. The others
+  // (the first and last samples, a shorter last period) are evaluated as balanceAt() does.
   const double t0 = plan.startTime(), t1 = plan.endTime();
   const double h_used = std::min(h, 0.5 * (t1 - t0));
+  auto spaced = [h_used](double a, double b) {
+    return std::abs((b - a) - h_used) <= 1e-9 * h_used;
+  };
   Instant prev, cur, next;
   bool rolling = false;  // the previous sample used its stencil: prev, cur, next are at t_k-1..k+1
   for (std::size_t k = 0; k < samples.size(); ++k) {
     const double t = samples[k];
-    const bool stencil = k > 0 && k + 1 < samples.size() && samples[k - 1] == t - h_used &&
-                         samples[k + 1] == t + h_used && t - h_used >= t0 && t + h_used <= t1;
+    const bool stencil =
+        k > 0 && k + 1 < samples.size() && spaced(samples[k - 1], t) && spaced(t, samples[k + 1]);
     BalanceState b;
     if (stencil) {
       if (rolling) {  // the previous sample's centre and right instants are this one's left, centre
         std::swap(prev, cur);
         std::swap(cur, next);
       } else {
-        evaluate(plan, model, map, t - h_used, prev);
+        evaluate(plan, model, map, samples[k - 1], prev);
         evaluate(plan, model, map, t, cur);
       }
-      evaluate(plan, model, map, t + h_used, next);
+      evaluate(plan, model, map, samples[k + 1], next);
       rolling = true;
-      b = zmpFromStencil(model, cur.p_com, prev, cur, next, h_used);
+      b = zmpFromStencil(model, cur.p_com, prev, cur, next, t - samples[k - 1], samples[k + 1] - t);
       X_WL = cur.X_WL;
     } else {
       b = balanceImpl(plan, model, map, t, h, X_WL);
