@@ -44,7 +44,7 @@ double triangleRectDistance(const Point2& a, const Point2& b, const Point2& c, c
 double boxRectDistance(double x0, double x1, double z0, double z1, const Rect2& r) {
   const double dx = std::max({r.x_min - x1, 0.0, x0 - r.x_max});
   const double dz = std::max({r.z_min - z1, 0.0, z0 - r.z_max});
-  return std::hypot(dx, dz);
+  return std::sqrt(dx * dx + dz * dz);  // not std::hypot: slow, and dx, dz are metres
 }
 
 }  // namespace

@@ -586,7 +586,12 @@ BalancePass balancePass(const CheckContext& ctx, const Motion& m,
   // The self-clearance check on the final motion (StepOverOptions::self_clearance).
   out.min_self_clearance = std::numeric_limits<double>::infinity();
   if (o.self_clearance > 0) {
-    const SelfClearance sc = makeSelfClearance(model, *robot.profile, joint_indices);
+    if (!ctx.self_clearance || ctx.self_clearance_joints != joint_indices) {
+      ctx.self_clearance = std::make_shared<const SelfClearance>(
+          makeSelfClearance(model, *robot.profile, joint_indices));
+      ctx.self_clearance_joints = joint_indices;
+    }
+    const SelfClearance& sc = *ctx.self_clearance;
     std::vector<Eigen::Isometry3d> X_WL;
     std::vector<Eigen::Vector3d> warm;  // each pair's iterate, carried from waypoint to waypoint
     for (std::size_t k = 0; k < n; ++k) {

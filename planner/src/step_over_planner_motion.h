@@ -8,6 +8,7 @@
 #include <clearstep/planner/step_over_planner.h>
 
 #include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -81,6 +82,10 @@ struct CheckContext {
   const StepOverOptions* options = nullptr;
   Rect2 rect;           ///< the obstacle's rectangle (x-z)
   double min_knee = 0;  ///< rad
+  /** balancePass()'s self-clearance bodies and pairs for `self_clearance_joints`, built on its
+   *  first use in this plan() (qhull of every link: the same for every attempt). */
+  mutable std::shared_ptr<const SelfClearance> self_clearance;
+  mutable std::vector<int> self_clearance_joints;
 };
 
 /** Evaluates the motion at t: waist, feet, IK of both legs, joint velocities, and the checks of

@@ -99,7 +99,7 @@ Rect2 boundsOf(const Points& pts) {
 double rectRectDistance(const Rect2& b, const Rect2& r) {
   const double dx = std::max({r.x_min - b.x_max, 0.0, b.x_min - r.x_max});
   const double dz = std::max({r.z_min - b.z_max, 0.0, b.z_min - r.z_max});
-  return std::hypot(dx, dz);
+  return std::sqrt(dx * dx + dz * dz);  // not std::hypot: slow, and dx, dz are metres
 }
 
 template <class Points>
@@ -128,7 +128,7 @@ double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
 double pointRectDistance(const Point2& p, const Rect2& r) {
   const double dx = std::max({r.x_min - p.x(), 0.0, p.x() - r.x_max});
   const double dz = std::max({r.z_min - p.y(), 0.0, p.y() - r.z_max});
-  return std::hypot(dx, dz);
+  return std::sqrt(dx * dx + dz * dz);  // not std::hypot: slow, and dx, dz are metres
 }
 
 double pointSegmentDistance(const Point2& p, const Point2& a, const Point2& b) {
@@ -373,7 +373,7 @@ double boxDistance(const Points& pts, const Rect2& r) {
   const double x0 = bounds.x_min, x1 = bounds.x_max, z0 = bounds.z_min, z1 = bounds.z_max;
   const double dx = std::max({r.x_min - x1, 0.0, x0 - r.x_max});
   const double dz = std::max({r.z_min - z1, 0.0, z0 - r.z_max});
-  return std::hypot(dx, dz);
+  return std::sqrt(dx * dx + dz * dz);  // not std::hypot: slow, and dx, dz are metres
 }
 
 }  // namespace
