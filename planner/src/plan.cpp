@@ -151,29 +151,43 @@ std::size_t Plan::supportIndexAt(double t) const {
 }
 
 PlanState Plan::state(double t) const {
-  if (!std::isfinite(t)) throw std::invalid_argument("Plan::state(): t is not finite");
   PlanState s;
+  state(t, s);
+  return s;
+}
+
+void Plan::state(double t, PlanState& s) const {
+  if (!std::isfinite(t)) throw std::invalid_argument("Plan::state(): t is not finite");
   s.t = t;
   const std::size_t n = joint_names_.size();
   s.q.resize(static_cast<Eigen::Index>(n));
   s.qdot.resize(static_cast<Eigen::Index>(n));
+  // Every joint spline has the waypoint times as knots: find the interval once.
+  const std::size_t k = intervalIndex(t);
+  const PlanWaypoint &a = waypoints_[k], &b = waypoints_[k + 1];
+  const bool inside = t >= startTime() && t <= endTime();
   for (std::size_t i = 0; i < n; ++i) {
-    s.q[static_cast<Eigen::Index>(i)] = joints_[i].value(t);
-    s.qdot[static_cast<Eigen::Index>(i)] = joints_[i].derivativeValue(t, 1);
+    const auto e = static_cast<Eigen::Index>(i);
+    if (inside) {
+      s.q[e] = joints_[i].pieces()[k].value(t - a.t);
+      s.qdot[e] = joint_velocities_[i].pieces()[k].value(t - a.t);
+    } else {
+      s.q[e] = joints_[i].value(t);  // held at the end value
+      s.qdot[e] = 0.0;
+    }
   }
   Eigen::Vector3d p;
   for (int c = 0; c < 3; ++c) {
     p[c] = base_[static_cast<std::size_t>(c)].value(t);
     s.v_WB[c] = base_[static_cast<std::size_t>(c)].derivativeValue(t, 1);
   }
-  const std::size_t k = intervalIndex(t);
-  const PlanWaypoint &a = waypoints_[k], &b = waypoints_[k + 1];
   const double u = std::clamp((t - a.t) / (b.t - a.t), 0.0, 1.0);
   const Eigen::Quaterniond R = a.R_WB.slerp(u, b.R_WB).normalized();
   s.X_WB = Eigen::Isometry3d::Identity();
   s.X_WB.linear() = R.toRotationMatrix();
   s.X_WB.translation() = p;
-  if (t >= startTime() && t <= endTime()) {
+  s.w_WB.setZero();
+  if (inside) {
     Eigen::Quaterniond d = a.R_WB.conjugate() * b.R_WB;  // body-frame step
     if (d.w() < 0) d.coeffs() = -d.coeffs();
     const Eigen::AngleAxisd aa(d);
@@ -182,7 +196,6 @@ PlanState Plan::state(double t) const {
   const SupportInterval& iv = support_[supportIndexAt(t)];
   s.support = iv.support;
   s.phase = iv.phase;
-  return s;
 }
 
 double Plan::maxJointSpeed(std::size_t i, double ta, double tb) const {

@@ -255,6 +255,43 @@ void BM_NaiveDenseDistance(benchmark::State& state) {
 }
 BENCHMARK(BM_NaiveDenseDistance)->Unit(benchmark::kMillisecond)->UseManualTime()->Iterations(1);
 
+// ---- primitives of the sampled checks ----------------------------------------------------------
+
+// Plan::state() at every 1 ms sample (what each sampled check evaluates per sample).
+void BM_PlanStateAtSamples(benchmark::State& state) {
+  const Fixture& F = fixture();
+  for (auto _ : state)
+    for (double t : F.samples) {
+      PlanState s = F.plan.state(t);
+      benchmark::DoNotOptimize(s);
+    }
+  state.counters["ns_per_sample"] = benchmark::Counter(
+      static_cast<double>(F.samples.size()),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_PlanStateAtSamples)->Unit(benchmark::kMillisecond);
+
+// forwardKinematics() of the whole body at every 1 ms sample's configuration.
+void BM_ForwardKinematicsAtSamples(benchmark::State& state) {
+  const Fixture& F = fixture();
+  const RobotModel& model = F.R.model;
+  std::vector<Eigen::Isometry3d> base;
+  std::vector<Eigen::VectorXd> q;
+  for (double t : F.samples) {
+    const PlanState s = F.plan.state(t);
+    base.push_back(s.X_WB);
+    q.push_back(detail::modelConfiguration(F.map, s, model.nq()));
+  }
+  std::vector<Eigen::Isometry3d> X_WL;
+  for (auto _ : state)
+    for (std::size_t k = 0; k < q.size(); ++k) {
+      forwardKinematics(model, base[k], q[k], X_WL);
+      benchmark::DoNotOptimize(X_WL.data());
+    }
+  state.counters["links"] = static_cast<double>(model.links().size());
+}
+BENCHMARK(BM_ForwardKinematicsAtSamples)->Unit(benchmark::kMillisecond);
+
 // ---- stage breakdown of (a) -------------------------------------------------------------------
 
 template <class F>
@@ -292,7 +329,7 @@ void BM_VerifyStages(benchmark::State& state) {
         seconds([&] { detail::checkKinematics(F.plan, model, F.map, F.options, report); });
     const double t_sag = seconds([&] {
       const detail::ObstacleProximity prox =
-          detail::obstacleProximity(F.plan, model, F.cm, F.map, F.options, &F.pairs, &cert);
+          detail::obstacleProximity(F.cm, F.options, &F.pairs, &cert);
       detail::crossValidateSagittal(F.plan, model, profile, F.scene, F.map, F.options, prox,
                                     report);
     });

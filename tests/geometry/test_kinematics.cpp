@@ -114,6 +114,54 @@ TEST(Kinematics, PlanarArmClosedForm) {
   EXPECT_LT((centerOfMass(m, X) - com).norm(), 1e-14);
 }
 
+// Oracle: the textbook composition X_WC = X_WP * X_PJ * motion(q) in Eigen's Isometry3d
+// arithmetic, on a random chain of revolute, continuous, prismatic and fixed joints with
+// rotated joint frames and oblique axes (forwardKinematics() composes in scalar arithmetic).
+TEST(Kinematics, MatchesIsometryCompositionOnRandomChains) {
+  std::mt19937 rng(20261217);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  auto unit = [&] { return Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized(); };
+  const JointType types[] = {JointType::Revolute, JointType::Continuous, JointType::Prismatic,
+                             JointType::Fixed};
+  for (int trial = 0; trial < 20; ++trial) {
+    const int n = 12;
+    std::vector<Link> links;
+    std::vector<Joint> joints;
+    links.push_back(massLink("root", 1.0, {0, 0, 0}));
+    for (int k = 1; k <= n; ++k) {
+      links.push_back(massLink("l" + std::to_string(k), 1.0, {0, 0, 0}));
+      std::uniform_int_distribution<int> parent(0, k - 1);
+      Joint j = joint("j" + std::to_string(k), types[(k + trial) % 4], parent(rng), k,
+                      Eigen::Vector3d(u(rng), u(rng), u(rng)) * 0.3, unit());
+      j.X_PJ.linear() = Eigen::AngleAxisd(3.0 * u(rng), unit()).toRotationMatrix();
+      joints.push_back(j);
+    }
+    const RobotModel m("chain", std::move(links), std::move(joints));
+    Eigen::VectorXd q(m.nq());
+    for (Eigen::Index i = 0; i < q.size(); ++i) q[i] = 3.0 * u(rng);
+    Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+    X_WB.linear() = Eigen::AngleAxisd(3.0 * u(rng), unit()).toRotationMatrix();
+    X_WB.translation() = Eigen::Vector3d(u(rng), u(rng), u(rng));
+    const std::vector<Eigen::Isometry3d> X = forwardKinematics(m, X_WB, q);
+    std::vector<Eigen::Isometry3d> ref(m.links().size());
+    ref[static_cast<std::size_t>(m.rootLink())] = X_WB;
+    for (const Joint& j : m.joints()) {
+      Eigen::Isometry3d M = Eigen::Isometry3d::Identity();
+      const double qj = j.q_index >= 0 ? q[j.q_index] : 0.0;
+      if (j.type == JointType::Revolute || j.type == JointType::Continuous)
+        M.linear() = Eigen::AngleAxisd(qj, j.axis_J).toRotationMatrix();
+      if (j.type == JointType::Prismatic) M.translation() = j.axis_J * qj;
+      ref[static_cast<std::size_t>(j.child_link)] =
+          ref[static_cast<std::size_t>(j.parent_link)] * j.X_PJ * M;
+    }
+    for (std::size_t l = 0; l < X.size(); ++l) {
+      EXPECT_LT((X[l].matrix() - ref[l].matrix()).cwiseAbs().maxCoeff(), 1e-13)
+          << "trial " << trial << " link " << m.links()[l].name;
+      EXPECT_EQ(X[l].matrix().row(3), Eigen::RowVector4d(0, 0, 0, 1));
+    }
+  }
+}
+
 TEST(Kinematics, RejectsBadConfiguration) {
   const RobotModel m = testArm();
   EXPECT_THROW(forwardKinematics(m, Eigen::Isometry3d::Identity(), Eigen::VectorXd::Zero(2)),

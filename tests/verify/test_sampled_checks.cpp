@@ -834,7 +834,8 @@ TEST(SampledSagittal, FakeOracleExercisesAllFourCells) {
   Scene scene;
   scene.obstacles.push_back(box(standingAnkleX() + 0.1356 + 0.005, 0.05, 0.02));
   std::set<int> asked;
-  const detail::ObstacleProximity oracle = [&](double t, int link) {
+  const detail::ObstacleProximity oracle = [&](double t, int link,
+                                               const std::vector<Eigen::Isometry3d>&) {
     asked.insert(link);
     return t < 0.5;
   };
@@ -885,7 +886,8 @@ TEST(SampledSagittal, LiftedFeetClearTheGrownRectangleAtItsTop) {
     VerificationReport r;
     detail::crossValidateSagittal(
         plan, robot.model, robot.profile, scene, detail::mapPlanToModel(plan, robot.model),
-        VerifyOptions{}, [](double, int) { return false; }, r);
+        VerifyOptions{}, [](double, int, const std::vector<Eigen::Isometry3d>&) { return false; },
+        r);
     const std::size_t n = detail::sampleTimes(plan, 0.001).size();
     ASSERT_EQ(r.sagittal.size(), 6u);
     for (const SagittalConfusion& c : r.sagittal) {
@@ -918,9 +920,11 @@ TEST(SampledSagittal, RobotSlidingThroughABoxMatchesTheClosedForm) {
     ASSERT_GT(std::abs(t - t_in), 1e-6);
     ASSERT_GT(std::abs(t - t_out), 1e-6);
   }
-  // Fake 3D oracle: the link's FK origin within x in [0.15, 0.30].
+  // Fake 3D oracle: the link's FK origin within x in [0.15, 0.30] (its own FK, not the poses
+  // the check passes).
   const PlanModelMap map = detail::mapPlanToModel(plan, robot.model);
-  const detail::ObstacleProximity oracle = [&](double t, int link) {
+  const detail::ObstacleProximity oracle = [&](double t, int link,
+                                               const std::vector<Eigen::Isometry3d>&) {
     const PlanState s = plan.state(t);
     const double x = forwardKinematics(robot.model, s.X_WB, s.q)[static_cast<std::size_t>(link)]
                          .translation()
@@ -941,7 +945,7 @@ TEST(SampledSagittal, RobotSlidingThroughABoxMatchesTheClosedForm) {
       SagittalConfusion expected;
       for (double t : samples) {
         const bool u2 = k == 2 && t > t_in && t < t_out;
-        const bool u3 = oracle(t, link);
+        const bool u3 = oracle(t, link, {});
         if (u2 && u3) ++expected.both_unsafe;
         if (u2 && !u3) ++expected.unsafe2d_safe3d;
         if (!u2 && u3) {

@@ -162,61 +162,50 @@ double floorDistance(const BodyGeometry& a, const Eigen::Isometry3d& X_WA, int* 
   return z;
 }
 
-ObstacleProximity obstacleProximity(const Plan& plan, const RobotModel& model,
-                                    const CollisionModel& cm, const PlanModelMap& map,
-                                    const VerifyOptions& options,
+ObstacleProximity obstacleProximity(const CollisionModel& cm, const VerifyOptions& options,
                                     const std::vector<PairSpec>* pairs,
                                     const CertificationResult* certified) {
-  struct Cache {
-    double t = std::numeric_limits<double>::quiet_NaN();
-    std::vector<Eigen::Isometry3d> X_WL;
-    /** [body * obstacles + obstacle]: the certified intervals of that pair, or null. */
-    std::vector<const std::vector<std::pair<double, double>>*> spans;
-  };
-  auto cache = std::make_shared<Cache>();
   const std::size_t n_obstacles = cm.obstacles.size();
-  cache->spans.assign(cm.links.size() * n_obstacles, nullptr);
+  // [body * obstacles + obstacle]: the certified intervals of that pair, or null.
+  std::vector<const std::vector<std::pair<double, double>>*> certified_spans(
+      cm.links.size() * n_obstacles, nullptr);
   if (pairs && certified && certified->certified.size() == pairs->size())
     for (std::size_t p = 0; p < pairs->size(); ++p) {
       const PairSpec& spec = (*pairs)[p];
       if (spec.kind == CheckKind::Obstacle && spec.margin >= options.obstacle_margin_m)
-        cache->spans[static_cast<std::size_t>(spec.body_a) * n_obstacles +
-                     static_cast<std::size_t>(spec.body_b)] = &certified->certified[p];
+        certified_spans[static_cast<std::size_t>(spec.body_a) * n_obstacles +
+                        static_cast<std::size_t>(spec.body_b)] = &certified->certified[p];
     }
-  return [&plan, &model, &cm, &map, cache, n_obstacles, margin = options.obstacle_margin_m](
-             double t, int link) {
-    const int body = cm.body_of_link.at(static_cast<std::size_t>(link));
-    if (body < 0) return false;
-    if (!(t == cache->t)) {  // FK once per time, shared by the parts asked about at t
-      const PlanState s = plan.state(t);
-      forwardKinematics(model, s.X_WB, modelConfiguration(map, s, model.nq()), cache->X_WL);
-      cache->t = t;
-    }
-    const BodyGeometry& A = cm.links[static_cast<std::size_t>(body)];
-    const Eigen::Isometry3d& X_WA = cache->X_WL[static_cast<std::size_t>(link)];
-    const Eigen::Isometry3d I = Eigen::Isometry3d::Identity();
-    for (std::size_t o = 0; o < n_obstacles; ++o) {
-      const BodyGeometry& O = cm.obstacles[o];
-      if (const auto* spans = cache->spans[static_cast<std::size_t>(body) * n_obstacles + o]) {
-        const auto after = std::upper_bound(
-            spans->begin(), spans->end(), t,
-            [](double x, const std::pair<double, double>& span) { return x < span.first; });
-        if (after != spans->begin() && t <= std::prev(after)->second) continue;  // certified
-      }
-      // The bounding spheres and the hulls bound the mesh distance from below: beyond the
-      // margin (by more than FCL's rounding) they prove the mesh distance is too.
-      const double ds =
-          (X_WA * A.sphere_center - O.sphere_center).norm() - A.sphere_radius - O.sphere_radius;
-      if (ds > margin + kMeshGuard) continue;
-      try {
-        if (hullDistanceLowerBound(A, X_WA, O, I) > margin + kMeshGuard) continue;
-        if (meshDistanceFcl(A, X_WA, O, I).distance < margin) return true;
-      } catch (const std::exception&) {
-        return true;  // no distance: not shown to be clear of the obstacle
-      }
-    }
-    return false;
-  };
+  return
+      [&cm, spans_of = std::move(certified_spans), n_obstacles, margin = options.obstacle_margin_m](
+          double t, int link, const std::vector<Eigen::Isometry3d>& X_WL) {
+        const int body = cm.body_of_link.at(static_cast<std::size_t>(link));
+        if (body < 0) return false;
+        const BodyGeometry& A = cm.links[static_cast<std::size_t>(body)];
+        const Eigen::Isometry3d& X_WA = X_WL.at(static_cast<std::size_t>(link));
+        const Eigen::Isometry3d I = Eigen::Isometry3d::Identity();
+        for (std::size_t o = 0; o < n_obstacles; ++o) {
+          const BodyGeometry& O = cm.obstacles[o];
+          if (const auto* spans = spans_of[static_cast<std::size_t>(body) * n_obstacles + o]) {
+            const auto after = std::upper_bound(
+                spans->begin(), spans->end(), t,
+                [](double x, const std::pair<double, double>& span) { return x < span.first; });
+            if (after != spans->begin() && t <= std::prev(after)->second) continue;  // certified
+          }
+          // The bounding spheres and the hulls bound the mesh distance from below: beyond the
+          // margin (by more than FCL's rounding) they prove the mesh distance is too.
+          const double ds =
+              (X_WA * A.sphere_center - O.sphere_center).norm() - A.sphere_radius - O.sphere_radius;
+          if (ds > margin + kMeshGuard) continue;
+          try {
+            if (hullDistanceLowerBound(A, X_WA, O, I) > margin + kMeshGuard) continue;
+            if (meshDistanceFcl(A, X_WA, O, I).distance < margin) return true;
+          } catch (const std::exception&) {
+            return true;  // no distance: not shown to be clear of the obstacle
+          }
+        }
+        return false;
+      };
 }
 
 std::vector<PairSpec> collisionPairs(const Plan& plan, const RobotModel& model,
@@ -348,7 +337,8 @@ class Certifier {
         certified_(pairs.size()),
         relative_(pairs.size()),
         hull_gap_(pairs.size(), kInf),
-        closest_hull_(pairs.size(), {0.0, kInf}) {
+        closest_hull_(pairs.size(), {0.0, kInf}),
+        pose_(plan, model, map) {
     for (std::size_t i = 0; i < plan.jointNames().size(); ++i)
       joint_range_.emplace_back(plan.joint(i));
     for (int c = 0; c < 3; ++c) base_range_.emplace_back(plan.basePosition(c));
@@ -440,17 +430,16 @@ class Certifier {
       if (!(dh < r.min_distance - 1e-4) || dh - r.margin > kMeasureWithin) continue;
       const PairSpec& spec = pairs_[p];
       if (spec.kind == CheckKind::Floor) continue;
-      const PlanState s = plan_.state(t);
-      forwardKinematics(model_, s.X_WB, modelConfiguration(map_, s, model_.nq()), X_WL_);
+      const std::vector<Eigen::Isometry3d>& X_WL = pose_.at(t);
       const BodyGeometry& A = cm_.links[static_cast<std::size_t>(spec.body_a)];
       const BodyGeometry& B = spec.kind == CheckKind::SelfCollision
                                   ? cm_.links[static_cast<std::size_t>(spec.body_b)]
                                   : cm_.obstacles[static_cast<std::size_t>(spec.body_b)];
       const Eigen::Isometry3d X_B = spec.kind == CheckKind::SelfCollision
-                                        ? X_WL_[static_cast<std::size_t>(B.link)]
+                                        ? X_WL[static_cast<std::size_t>(B.link)]
                                         : Eigen::Isometry3d::Identity();
       try {
-        const BodyDistance bd = meshDistanceFcl(A, X_WL_[static_cast<std::size_t>(A.link)], B, X_B);
+        const BodyDistance bd = meshDistanceFcl(A, X_WL[static_cast<std::size_t>(A.link)], B, X_B);
         ++stats_.mesh_queries;
         record(static_cast<int>(p), t, bd.distance, &bd);
       } catch (...) {
@@ -596,14 +585,14 @@ class Certifier {
                         fmt(tb, 9) + "] s was certified");
       return true;
     };
-    const PlanState s = plan_.state(tm);
     {
       ScopedTimer timer(stats_.fk_s, time_stages_);
-      forwardKinematics(model_, s.X_WB, modelConfiguration(map_, s, model_.nq()), X_WL_);
+      pose_.at(tm);
     }
+    const std::vector<Eigen::Isometry3d>& X_WL = pose_.poses();
     {
       ScopedTimer timer(stats_.motion_s, time_stages_);
-      motionBounds(ta, tb, tm, s);
+      motionBounds(ta, tb, tm, pose_.state());
     }
     std::vector<int> next;
     for (int p : node.pending) {
@@ -615,13 +604,13 @@ class Certifier {
       if (budgetSpent(p)) continue;
       const bool active = inSpans(tm, spec.spans);
       const BodyGeometry& A = cm_.links[static_cast<std::size_t>(spec.body_a)];
-      const Eigen::Isometry3d& X_A = X_WL_[static_cast<std::size_t>(A.link)];
+      const Eigen::Isometry3d& X_A = X_WL[static_cast<std::size_t>(A.link)];
       double mu = mu_[static_cast<std::size_t>(spec.body_a)];
       const BodyGeometry* B = nullptr;
       Eigen::Isometry3d X_B = Eigen::Isometry3d::Identity();
       if (spec.kind == CheckKind::SelfCollision) {
         B = &cm_.links[static_cast<std::size_t>(spec.body_b)];
-        X_B = X_WL_[static_cast<std::size_t>(B->link)];
+        X_B = X_WL[static_cast<std::size_t>(B->link)];
         // The distance of two links changes only with their relative motion: bound it by the
         // joints between them (never more than the sum of their absolute bounds).
         double relative = 0;
@@ -836,7 +825,7 @@ class Certifier {
   std::vector<std::pair<double, double>> closest_hull_;
   std::vector<RangeExtrema> joint_range_, base_range_;  ///< per plan joint; base x, y, z
   std::vector<Accumulator> acc_;
-  std::vector<Eigen::Isometry3d> X_WL_;
+  PoseEvaluator pose_;  ///< the plan's state and link poses at the last instant evaluated
   std::vector<double> excursion_, mu_;
   std::vector<ClearanceSample> clearance_;
   std::vector<Violation> undecided_;

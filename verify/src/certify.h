@@ -88,14 +88,12 @@ double hullDistanceLowerBound(const BodyGeometry& a, const Eigen::Isometry3d& X_
                               const BodyGeometry& b, const Eigen::Isometry3d& X_WB);
 
 /** The 3D oracle of the sagittal cross-validation: true when the link's mesh is closer than
- *  options.obstacle_margin_m to an obstacle's at t (FCL mesh distance). The closure keeps the
- *  last time's FK, so the six leg parts asked about one sample share one FK. With `certified`
- *  (the certification of `pairs`), an instant inside an interval certified for the link and an
- *  obstacle is clear of that obstacle without a query (certification proved the distance above
- *  the margin over the whole interval); both are referenced, not copied. */
-ObstacleProximity obstacleProximity(const Plan& plan, const RobotModel& model,
-                                    const CollisionModel& cm, const PlanModelMap& map,
-                                    const VerifyOptions& options,
+ *  options.obstacle_margin_m to an obstacle's at t (FCL mesh distance at the link pose the
+ *  caller passes). With `certified` (the certification of `pairs`), an instant inside an
+ *  interval certified for the link and an obstacle is clear of that obstacle without a query
+ *  (certification proved the distance above the margin over the whole interval); the collision
+ *  model and the certification are referenced, not copied. */
+ObstacleProximity obstacleProximity(const CollisionModel& cm, const VerifyOptions& options,
                                     const std::vector<PairSpec>* pairs = nullptr,
                                     const CertificationResult* certified = nullptr);
 

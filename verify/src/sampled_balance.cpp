@@ -34,12 +34,11 @@ double segmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
 
 /** Link poses at t and angular velocities in W (from the plan's base and joint velocities,
  *  accumulated down the tree: ω_C = ω_P + R_WC a_J q̇ for revolute and continuous joints). */
-void posesAndSpins(const Plan& plan, const RobotModel& model, const PlanModelMap& map, double t,
+void posesAndSpins(PoseEvaluator& pe, const RobotModel& model, double t,
                    std::vector<Eigen::Isometry3d>& X_WL, std::vector<Eigen::Vector3d>& w_WL) {
-  const PlanState s = plan.state(t);
-  const Eigen::VectorXd q = modelConfiguration(map, s, model.nq());
-  const Eigen::VectorXd qdot = modelVelocity(map, s, model.nq());
-  forwardKinematics(model, s.X_WB, q, X_WL);
+  X_WL = pe.at(t, true);
+  const PlanState& s = pe.state();
+  const Eigen::VectorXd& qdot = pe.qdot();
   w_WL.assign(model.links().size(), Eigen::Vector3d::Zero());
   w_WL[static_cast<std::size_t>(model.rootLink())] = s.w_WB;
   for (const Joint& j : model.joints()) {
@@ -51,22 +50,19 @@ void posesAndSpins(const Plan& plan, const RobotModel& model, const PlanModelMap
 }
 
 /** Each link's angular momentum about its own CoM, in W: R I R^T ω, kg m^2/s. */
-std::vector<Eigen::Vector3d> angularMomenta(const RobotModel& model,
-                                            const std::vector<Eigen::Isometry3d>& X_WL,
-                                            const std::vector<Eigen::Vector3d>& w_WL) {
-  std::vector<Eigen::Vector3d> L(model.links().size());
+void angularMomenta(const RobotModel& model, const std::vector<Eigen::Isometry3d>& X_WL,
+                    const std::vector<Eigen::Vector3d>& w_WL, std::vector<Eigen::Vector3d>& L) {
+  L.resize(model.links().size());
   for (std::size_t l = 0; l < L.size(); ++l) {
-    const Eigen::Matrix3d& R = X_WL[l].linear();
+    const Eigen::Matrix3d R = X_WL[l].linear();
     L[l] = R * (model.links()[l].inertial.I_Cm_L * (R.transpose() * w_WL[l]));
   }
-  return L;
 }
 
-std::vector<Eigen::Vector3d> linkComs(const RobotModel& model,
-                                      const std::vector<Eigen::Isometry3d>& X_WL) {
-  std::vector<Eigen::Vector3d> p(model.links().size());
+void linkComs(const RobotModel& model, const std::vector<Eigen::Isometry3d>& X_WL,
+              std::vector<Eigen::Vector3d>& p) {
+  p.resize(model.links().size());
   for (std::size_t l = 0; l < p.size(); ++l) p[l] = X_WL[l] * model.links()[l].inertial.p_LCm;
-  return p;
 }
 
 /** What the ZMP needs of the robot at one instant: link poses, CoMs and angular momenta. */
@@ -75,11 +71,10 @@ struct Instant {
   std::vector<Eigen::Vector3d> w_WL, p_com, L;
 };
 
-void evaluate(const Plan& plan, const RobotModel& model, const PlanModelMap& map, double t,
-              Instant& out) {
-  posesAndSpins(plan, model, map, t, out.X_WL, out.w_WL);
-  out.p_com = linkComs(model, out.X_WL);
-  out.L = angularMomenta(model, out.X_WL, out.w_WL);
+void evaluate(PoseEvaluator& pe, const RobotModel& model, double t, Instant& out) {
+  posesAndSpins(pe, model, t, out.X_WL, out.w_WL);
+  linkComs(model, out.X_WL, out.p_com);
+  angularMomenta(model, out.X_WL, out.w_WL, out.L);
 }
 
 /** The multibody ZMP and CoM from link CoMs at t (p_t) and at tc - h_minus, tc, tc + h_plus,
@@ -89,8 +84,8 @@ BalanceState zmpFromStencil(const RobotModel& model, const std::vector<Eigen::Ve
                             const Instant& before, const Instant& c, const Instant& after,
                             double h_minus, double h_plus);
 
-BalanceState balanceImpl(const Plan& plan, const RobotModel& model, const PlanModelMap& map,
-                         double t, double h, std::vector<Eigen::Isometry3d>& X_WL) {
+BalanceState balanceImpl(const Plan& plan, const RobotModel& model, PoseEvaluator& pe, double t,
+                         double h, std::vector<Eigen::Isometry3d>& X_WL) {
   if (!std::isfinite(h) || !(h > 0))
     throw std::invalid_argument("balanceAt(): difference step h = " + num(h) +
                                 " s must be finite and > 0");
@@ -100,10 +95,10 @@ BalanceState balanceImpl(const Plan& plan, const RobotModel& model, const PlanMo
   const double tc = std::clamp(t, t0 + h, t1 - h);  // stencil centre, inside the plan
 
   Instant at_t, m, c, p;
-  evaluate(plan, model, map, t, at_t);
-  evaluate(plan, model, map, tc - h, m);
-  evaluate(plan, model, map, tc + h, p);
-  if (tc != t) evaluate(plan, model, map, tc, c);
+  evaluate(pe, model, t, at_t);
+  evaluate(pe, model, tc - h, m);
+  evaluate(pe, model, tc + h, p);
+  if (tc != t) evaluate(pe, model, tc, c);
   X_WL = at_t.X_WL;
   return zmpFromStencil(model, at_t.p_com, m, tc == t ? at_t : c, p, h, h);
 }
@@ -240,7 +235,8 @@ double polygonMargin(const Eigen::Vector2d& p, const std::vector<Eigen::Vector2d
 BalanceState balanceAt(const Plan& plan, const RobotModel& model, const PlanModelMap& map, double t,
                        double h) {
   std::vector<Eigen::Isometry3d> X_WL;
-  return balanceImpl(plan, model, map, t, h, X_WL);
+  PoseEvaluator pe(plan, model, map);
+  return balanceImpl(plan, model, pe, t, h, X_WL);
 }
 
 void checkBalance(const Plan& plan, const RobotModel& model, const RobotProfile& profile,
@@ -263,6 +259,7 @@ void checkBalance(const Plan& plan, const RobotModel& model, const RobotProfile&
   auto spaced = [h_used](double a, double b) {
     return std::abs((b - a) - h_used) <= 1e-9 * h_used;
   };
+  PoseEvaluator pe(plan, model, map);
   Instant prev, cur, next;
   bool rolling = false;  // the previous sample used its stencil: prev, cur, next are at t_k-1..k+1
   for (std::size_t k = 0; k < samples.size(); ++k) {
@@ -275,15 +272,15 @@ void checkBalance(const Plan& plan, const RobotModel& model, const RobotProfile&
         std::swap(prev, cur);
         std::swap(cur, next);
       } else {
-        evaluate(plan, model, map, samples[k - 1], prev);
-        evaluate(plan, model, map, t, cur);
+        evaluate(pe, model, samples[k - 1], prev);
+        evaluate(pe, model, t, cur);
       }
-      evaluate(plan, model, map, samples[k + 1], next);
+      evaluate(pe, model, samples[k + 1], next);
       rolling = true;
       b = zmpFromStencil(model, cur.p_com, prev, cur, next, t - samples[k - 1], samples[k + 1] - t);
       X_WL = cur.X_WL;
     } else {
-      b = balanceImpl(plan, model, map, t, h, X_WL);
+      b = balanceImpl(plan, model, pe, t, h, X_WL);
       rolling = false;
     }
     const Support sup = plan.support()[plan.supportIndexAt(t)].support;

@@ -1,6 +1,8 @@
 // Plan-to-model mapping, sample times and violating stretches, shared by the sampled checks.
 #include "sampled_checks.h"
 
+#include <clearstep/geometry/kinematics.h>
+
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -28,11 +30,10 @@ void requireStateSize(const char* fn, const PlanModelMap& map, const PlanState& 
                                 std::to_string(map.plan_joint_of_q.size()) + " moving joints");
 }
 
-Eigen::VectorXd scatter(const PlanModelMap& map, const Eigen::VectorXd& v, int nq) {
-  Eigen::VectorXd out = Eigen::VectorXd::Zero(nq);
+void scatter(const PlanModelMap& map, const Eigen::VectorXd& v, int nq, Eigen::VectorXd& out) {
+  out.setZero(nq);
   for (std::size_t i = 0; i < map.q_of_plan_joint.size(); ++i)
     out[map.q_of_plan_joint[i]] = v[static_cast<Eigen::Index>(i)];
-  return out;
 }
 
 }  // namespace
@@ -68,12 +69,31 @@ PlanModelMap mapPlanToModel(const Plan& plan, const RobotModel& model,
 
 Eigen::VectorXd modelConfiguration(const PlanModelMap& map, const PlanState& s, int nq) {
   requireStateSize("modelConfiguration", map, s, s.q, nq);
-  return scatter(map, s.q, nq);
+  Eigen::VectorXd out;
+  scatter(map, s.q, nq, out);
+  return out;
 }
 
 Eigen::VectorXd modelVelocity(const PlanModelMap& map, const PlanState& s, int nq) {
   requireStateSize("modelVelocity", map, s, s.qdot, nq);
-  return scatter(map, s.qdot, nq);
+  Eigen::VectorXd out;
+  scatter(map, s.qdot, nq, out);
+  return out;
+}
+
+PoseEvaluator::PoseEvaluator(const Plan& plan, const RobotModel& model, const PlanModelMap& map)
+    : plan_(plan), model_(model), map_(map) {}
+
+const std::vector<Eigen::Isometry3d>& PoseEvaluator::at(double t, bool velocities) {
+  plan_.state(t, s_);
+  requireStateSize("PoseEvaluator::at", map_, s_, s_.q, model_.nq());
+  scatter(map_, s_.q, model_.nq(), q_);
+  if (velocities) {
+    requireStateSize("PoseEvaluator::at", map_, s_, s_.qdot, model_.nq());
+    scatter(map_, s_.qdot, model_.nq(), qdot_);
+  }
+  forwardKinematics(model_, s_.X_WB, q_, X_WL_);
+  return X_WL_;
 }
 
 std::vector<double> sampleTimes(const Plan& plan, double sample_period_s) {

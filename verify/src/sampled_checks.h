@@ -48,6 +48,32 @@ PlanModelMap mapPlanToModel(const Plan& plan, const RobotModel& model,
 Eigen::VectorXd modelConfiguration(const PlanModelMap& map, const PlanState& s, int nq);
 Eigen::VectorXd modelVelocity(const PlanModelMap& map, const PlanState& s, int nq);
 
+/** The plan's state, the model configuration and velocity, and the link poses at one instant,
+ *  with every buffer reused from one call to the next: one per loop (not shared by threads). */
+class PoseEvaluator {
+ public:
+  /** The plan, model and map are referenced, not copied. */
+  PoseEvaluator(const Plan& plan, const RobotModel& model, const PlanModelMap& map);
+
+  /** Evaluates at t (Plan::state(), modelConfiguration(), forwardKinematics()) and returns the
+   *  link poses; they and state(), q(), qdot() stay valid until the next call. qdot() is
+   *  filled only when `velocities` is set. */
+  const std::vector<Eigen::Isometry3d>& at(double t, bool velocities = false);
+
+  const PlanState& state() const { return s_; }
+  const Eigen::VectorXd& q() const { return q_; }
+  const Eigen::VectorXd& qdot() const { return qdot_; }
+  const std::vector<Eigen::Isometry3d>& poses() const { return X_WL_; }
+
+ private:
+  const Plan& plan_;
+  const RobotModel& model_;
+  const PlanModelMap& map_;
+  PlanState s_;
+  Eigen::VectorXd q_, qdot_;
+  std::vector<Eigen::Isometry3d> X_WL_;
+};
+
 /** The sample times: start, start + k sample_period_s (k = 1, 2, ...) strictly before the end,
  *  and the end (a multiple closer than 1e-9 period to the end is replaced by the end).
  *  @throws std::invalid_argument when the period is not finite and positive, or would give
@@ -138,8 +164,10 @@ void checkKinematics(const Plan& plan, const RobotModel& model, const PlanModelM
                      const VerifyOptions& options, VerificationReport& report);
 
 /** 3D oracle for the cross-validation: true when `link` is closer than the obstacle margin to
- *  any obstacle at time t (provided by the collision checker). */
-using ObstacleProximity = std::function<bool(double t, int link)>;
+ *  any obstacle at time t (provided by the collision checker); X_WL holds every link's pose at
+ *  t (forwardKinematics() of the plan's state), so that the oracle need not compute it again. */
+using ObstacleProximity =
+    std::function<bool(double t, int link, const std::vector<Eigen::Isometry3d>& X_WL)>;
 
 /** The sagittal rectangle of an obstacle grown by margin m: [x_min − m, x_max + m] ×
  *  [max(0, z_min − m), z_max + m] (for a box on the floor: [0, h + m]). */

@@ -29,25 +29,43 @@ struct Candidate {
  *  critical points added. */
 std::vector<Candidate> candidates(const PiecewisePolynomial& f, const std::vector<double>& samples,
                                   std::size_t& extrema) {
-  std::vector<Candidate> out;
-  out.reserve(samples.size() + 3 * f.numPieces() + 1);
-  for (double t : samples) out.push_back({t, f.value(t)});
   const std::vector<double>& knots = f.knots();
+  // The knots and critical points, piece by piece, then in time order.
+  std::vector<Candidate> critical;
+  critical.reserve(3 * f.numPieces());
   for (std::size_t k = 0; k < f.numPieces(); ++k) {
     const Polynomial& p = f.pieces()[k];
     const double h = knots[k + 1] - knots[k];
-    out.push_back({knots[k], p.value(0.0)});
-    out.push_back({knots[k + 1], p.value(h)});
+    critical.push_back({knots[k], p.value(0.0)});
+    critical.push_back({knots[k + 1], p.value(h)});
     extrema += 2;
     const Polynomial dp = p.derivative(1);
     if (dp.isZero()) continue;
     for (double tau : dp.realRoots(0.0, h)) {
-      out.push_back({knots[k] + tau, p.value(tau)});
+      critical.push_back({knots[k] + tau, p.value(tau)});
       ++extrema;
     }
   }
-  std::stable_sort(out.begin(), out.end(),
+  std::stable_sort(critical.begin(), critical.end(),
                    [](const Candidate& a, const Candidate& b) { return a.t < b.t; });
+  // The samples (sorted) with a moving piece index instead of a search per sample: the same
+  // piece and local time as f.value(t) for t inside the knots.
+  std::vector<Candidate> at_samples;
+  at_samples.reserve(samples.size());
+  std::size_t piece = 0;
+  for (double t : samples) {
+    if (t < knots.front() || t > knots.back()) {
+      at_samples.push_back({t, f.value(t)});
+      continue;
+    }
+    while (piece + 1 < f.numPieces() && knots[piece + 1] <= t) ++piece;
+    at_samples.push_back({t, f.pieces()[piece].value(t - knots[piece])});
+  }
+  // Samples before critical points at equal times, as a stable sort of samples then critical
+  // points would order them.
+  std::vector<Candidate> out(at_samples.size() + critical.size());
+  std::merge(at_samples.begin(), at_samples.end(), critical.begin(), critical.end(), out.begin(),
+             [](const Candidate& a, const Candidate& b) { return a.t < b.t; });
   return out;
 }
 

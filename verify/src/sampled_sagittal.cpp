@@ -80,11 +80,10 @@ void crossValidateSagittal(const Plan& plan, const RobotModel& model, const Robo
 
   const std::vector<double> samples = sampleTimes(plan, options.sample_period_s);
   report.samples = samples.size();
-  std::vector<Eigen::Isometry3d> X_WL;
+  PoseEvaluator pe(plan, model, map);
   std::vector<Point2> posed;
   for (double t : samples) {
-    const PlanState s = plan.state(t);
-    forwardKinematics(model, s.X_WB, modelConfiguration(map, s, model.nq()), X_WL);
+    const std::vector<Eigen::Isometry3d>& X_WL = pe.at(t);
     for (std::size_t i = 0; i < parts.size(); ++i) {
       const Part& part = parts[i];
       const Eigen::Isometry3d& X_WF = X_WL[static_cast<std::size_t>(part.frame_link)];
@@ -94,7 +93,7 @@ void crossValidateSagittal(const Plan& plan, const RobotModel& model, const Robo
         posed.emplace_back(p_W.x(), p_W.z());
       }
       const bool unsafe2d = intersectsAny(posed, rects);
-      const bool unsafe3d = proximity3d(t, part.link);
+      const bool unsafe3d = proximity3d(t, part.link, X_WL);
       SagittalConfusion& c = out[i];
       if (unsafe2d && unsafe3d) {
         ++c.both_unsafe;

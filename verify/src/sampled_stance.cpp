@@ -5,6 +5,7 @@
 #include <clearstep/geometry/kinematics.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -18,12 +19,6 @@ std::string num(double v) {
   s.precision(10);
   s << v;
   return s.str();
-}
-
-std::vector<Eigen::Isometry3d> posesAt(const Plan& plan, const RobotModel& model,
-                                       const PlanModelMap& map, double t) {
-  const PlanState s = plan.state(t);
-  return forwardKinematics(model, s.X_WB, modelConfiguration(map, s, model.nq()));
 }
 
 /** Angle between the z axis of R and world z, rad (atan2 form: accurate near 0). */
@@ -51,6 +46,7 @@ void checkStance(const Plan& plan, const RobotModel& model, const RobotProfile& 
       Eigen::Vector3d(profile.toe_length, w, 0), Eigen::Vector3d(profile.toe_length, -w, 0),
       Eigen::Vector3d(-profile.heel_length, -w, 0), Eigen::Vector3d(-profile.heel_length, w, 0)};
   std::size_t checked = 0;
+  PoseEvaluator pe(plan, model, map);
   for (std::size_t k = 0; k < plan.support().size(); ++k) {
     const SupportInterval& iv = plan.support()[k];
     const double tb = std::max(iv.t_begin, plan.startTime());
@@ -68,14 +64,18 @@ void checkStance(const Plan& plan, const RobotModel& model, const RobotProfile& 
         legs.size(), std::vector<std::vector<double>>(3, std::vector<double>(times.size())));
     std::vector<std::vector<Eigen::Vector3d>> origin(legs.size(),
                                                      std::vector<Eigen::Vector3d>(times.size()));
-    std::vector<std::vector<Eigen::Vector2d>> reference(legs.size());
+    std::vector<std::size_t> foot(legs.size());
+    for (std::size_t f = 0; f < legs.size(); ++f)
+      foot[f] = static_cast<std::size_t>(model.linkIndex(legs[f]->foot_link));
+    // Per leg: the sole origin and its four corners (x, y) at the interval's start.
+    std::vector<std::array<Eigen::Vector2d, 5>> reference(legs.size());
     for (std::size_t i = 0; i < times.size(); ++i) {
-      const std::vector<Eigen::Isometry3d> X_WL = posesAt(plan, model, map, times[i]);
+      const std::vector<Eigen::Isometry3d>& X_WL = pe.at(times[i]);
       for (std::size_t f = 0; f < legs.size(); ++f) {
-        const Eigen::Isometry3d X_WS =
-            X_WL[static_cast<std::size_t>(model.linkIndex(legs[f]->foot_link))] * legs[f]->X_FS;
-        std::vector<Eigen::Vector2d> pts{X_WS.translation().head<2>()};
-        for (const Eigen::Vector3d& c : corners_S) pts.push_back((X_WS * c).head<2>());
+        const Eigen::Isometry3d X_WS = X_WL[foot[f]] * legs[f]->X_FS;
+        std::array<Eigen::Vector2d, 5> pts;
+        pts[0] = X_WS.translation().head<2>();
+        for (std::size_t c = 0; c < 4; ++c) pts[c + 1] = (X_WS * corners_S[c]).head<2>();
         if (i == 0) reference[f] = pts;
         double slide = 0;
         for (std::size_t p = 0; p < pts.size(); ++p)
@@ -121,6 +121,7 @@ void checkStance(const Plan& plan, const RobotModel& model, const RobotProfile& 
 void checkKinematics(const Plan& plan, const RobotModel& model, const PlanModelMap& map,
                      const VerifyOptions& options, VerificationReport& report) {
   std::size_t checked = 0;
+  PoseEvaluator pe(plan, model, map);
   for (std::size_t k = 0; k < plan.targets.size(); ++k) {
     const FrameTrack& track = plan.targets[k];
     const std::string which =
@@ -141,7 +142,7 @@ void checkKinematics(const Plan& plan, const RobotModel& model, const PlanModelM
         throw std::invalid_argument(which + ": entry " + std::to_string(i) +
                                     " has a non-finite time or pose");
       const Eigen::Isometry3d X_fk =
-          posesAt(plan, model, map, track.t[i])[static_cast<std::size_t>(*link)] * track.X_LF;
+          pe.at(track.t[i])[static_cast<std::size_t>(*link)] * track.X_LF;
       pos[i] = (X_fk.translation() - track.X_WF[i].translation()).norm();
       rot[i] = Eigen::Quaterniond(X_fk.linear())
                    .angularDistance(Eigen::Quaterniond(track.X_WF[i].linear()));

@@ -223,7 +223,7 @@ VerificationReport verify(const Plan& plan, const RobotModel& model, const Robot
   }
   if (options.check_sagittal && !scene.obstacles.empty()) {
     const detail::ObstacleProximity proximity =
-        detail::obstacleProximity(plan, model, cm, map, options, &pairs, &cert);
+        detail::obstacleProximity(cm, options, &pairs, &cert);
     detail::crossValidateSagittal(plan, model, profile, scene, map, options, proximity, report);
     report.sampled.push_back("sagittal 2D cross-validation: at samples");
   }

@@ -115,6 +115,10 @@ class Plan {
    *  @throws std::invalid_argument when t is not finite. */
   PlanState state(double t) const;
 
+  /** Same, writing into `out` (its joint vectors keep their storage), for callers that
+   *  evaluate many instants. */
+  void state(double t, PlanState& out) const;
+
   /** Support interval index containing t (the later one at a boundary). */
   std::size_t supportIndexAt(double t) const;
 
