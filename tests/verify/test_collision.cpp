@@ -385,8 +385,13 @@ void expectSameDecisions(const Plan& plan, const RobotModel& model, const Scene&
     EXPECT_DOUBLE_EQ(a.certified_fraction, b.certified_fraction);
     EXPECT_DOUBLE_EQ(a.certified_lower_bound, b.certified_lower_bound);
     EXPECT_LE(b.queries, a.queries);
-    // Fewer queried instants: the fast minimum is over a subset of the full one's instants.
-    EXPECT_GE(b.min_distance, a.min_distance - 1e-12);
+    // Fewer queried instants: the fast minimum is over a subset of the full one's instants;
+    // with no instant queried at all it is the certified lower bound.
+    if (b.queries > 0) {
+      EXPECT_GE(b.min_distance, a.min_distance - 1e-12);
+    } else {
+      EXPECT_EQ(b.min_distance, b.certified_lower_bound);
+    }
     if (a.violated) {
       EXPECT_EQ(a.min_distance, b.min_distance);
     }

@@ -134,15 +134,16 @@ TEST_F(FaultInjection, ExceptionInAHullDistanceQueryMakesTheVerdictUnknown) {
 TEST_F(FaultInjection, NaNHullDistanceIsNoBoundAndTheMeshQueryDecides) {
   VerificationReport r = run(Fault::None, DistanceQuery::Hull);
   ASSERT_EQ(r.verdict, Verdict::CertifiedSafe) << r.summary;
-  const int mesh_without_fault = g_mesh_queries.load();
-  // A NaN hull distance is taken as no bound (0), not as clear: that pair's node then needs a
-  // mesh query, which certifies it (the plan is clear, so CertifiedSafe is right here). Taken
-  // as clear, the pair would be certified by it with no mesh query at all.
+  const int queries_without_fault = g_hull_queries.load() + g_mesh_queries.load();
+  // A NaN hull distance is taken as no bound (0), not as clear: that pair's node is then
+  // certified by a mesh query or bisected into nodes that need queries of their own (the plan
+  // is clear, so CertifiedSafe is right here). Taken as clear, the NaN would certify the node
+  // with no further query: the same count as without the fault.
   g_hull_queries = g_mesh_queries = 0;
   r = run(Fault::NaN, DistanceQuery::Hull);
   EXPECT_EQ(g_injected.load(), 1);
   EXPECT_EQ(r.verdict, Verdict::CertifiedSafe) << r.summary;
-  EXPECT_GT(g_mesh_queries.load(), mesh_without_fault)
+  EXPECT_GT(g_hull_queries.load() + g_mesh_queries.load(), queries_without_fault)
       << "the NaN hull distance certified its pair";
 }
 

@@ -59,13 +59,17 @@ struct CertificationResult {
 };
 
 /** Certifies the pairs; `time_stages` fills the wall times of CertificationResult::stats (the
- *  counts are always filled). `skip_futile_queries` (verify()'s default) skips the hull and
- *  mesh queries at a node wider than the sample period when an upper bound of the mesh
- *  distance (two posed mesh vertices) shows they cannot certify it: the bisection, every
- *  certification decision and so the certified intervals and bounds are those of the full
- *  path (false); only the queried instants are fewer, so min_distance, t_min, the clearance
- *  profile, query counts and violation instants come from fewer instants (a violation stretch
- *  is still found by the nodes of sample-period width that cover it). */
+ *  counts are always filled). `skip_futile_queries` (verify()'s default) skips, at a node wider
+ *  than the sample period, the hull and mesh queries when they cannot certify it (an upper
+ *  bound of the mesh distance, two posed mesh vertices, is within the requirement), and the
+ *  mesh query alone when it most likely would not (the pair's largest mesh-minus-hull gap so
+ *  far leaves the hull distance short, or the pair has had no mesh query yet). A skipped node
+ *  is bisected, and nodes of sample-period width are always queried: the skips defer queries
+ *  to narrower nodes, and what is certified, violated or undecided is what the full path
+ *  (false) decides, up to the work budget (which counts queries). The queried instants are
+ *  fewer, so min_distance (the certified lower bound when no instant was queried), t_min, the
+ *  clearance profile, query counts and violation instants come from fewer instants (a
+ *  violation stretch is still found by the nodes of sample-period width that cover it). */
 CertificationResult certifyCollisions(const Plan& plan, const RobotModel& model,
                                       const CollisionModel& cm, const PlanModelMap& map,
                                       const std::vector<PairSpec>& pairs,
@@ -96,6 +100,12 @@ double hullDistanceLowerBound(const BodyGeometry& a, const Eigen::Isometry3d& X_
 ObstacleProximity obstacleProximity(const CollisionModel& cm, const VerifyOptions& options,
                                     const std::vector<PairSpec>* pairs = nullptr,
                                     const CertificationResult* certified = nullptr);
+
+/** An upper bound of the mesh distance of two posed bodies: the distance between the hull
+ *  vertex of each (hull vertices are mesh vertices) farthest toward the other's bounding-sphere
+ *  centre; infinite when a body has no hull. */
+double facingVertexDistance(const BodyGeometry& a, const Eigen::Isometry3d& X_WA,
+                            const BodyGeometry& b, const Eigen::Isometry3d& X_WB);
 
 /** Height above the floor of the lowest vertex (exact for the mesh: hull vertices are mesh
  *  vertices), m; negative when below. */
