@@ -136,13 +136,23 @@ BodyDistance meshDistanceFcl(const BodyGeometry& a, const Eigen::Isometry3d& X_W
 }
 
 double hullDistanceLowerBound(const BodyGeometry& a, const Eigen::Isometry3d& X_WA,
-                              const BodyGeometry& b, const Eigen::Isometry3d& X_WB) {
+                              const BodyGeometry& b, const Eigen::Isometry3d& X_WB,
+                              Eigen::Vector3d* guess) {
   if (!a.hull || !b.hull) return -1;
   fcl::DistanceRequestd req;
   req.gjk_solver_type = fcl::GST_INDEP;
   req.distance_tolerance = kGjkTolerance;
+  // fcl::distance() with this request builds this solver; made here, it can start GJK from the
+  // caller's direction (the pair's last query) and hand back the one it ends with.
+  fcl::detail::GJKSolver_indep<double> solver;
+  solver.gjk_tolerance = req.distance_tolerance;
+  if (guess) {
+    solver.enableCachedGuess(true);
+    solver.setCachedGuess(*guess);
+  }
   fcl::DistanceResultd res;
-  fcl::distance(a.hull.get(), toFcl(X_WA), b.hull.get(), toFcl(X_WB), req, res);
+  fcl::distance(a.hull.get(), toFcl(X_WA), b.hull.get(), toFcl(X_WB), &solver, req, res);
+  if (guess) *guess = solver.getCachedGuess();
   injectFault(DistanceQuery::Hull, res.min_distance);
   if (!std::isfinite(res.min_distance)) return 0;  // fail closed: no bound
   return std::max(0.0, res.min_distance - kGjkGuard);
@@ -359,6 +369,7 @@ class Certifier {
         certified_(pairs.size()),
         relative_(pairs.size()),
         hull_gap_(pairs.size(), kInf),
+        gjk_guess_(pairs.size(), Eigen::Vector3d::UnitX()),
         closest_hull_(pairs.size(), {0.0, kInf}),
         pose_(plan, model, map) {
     for (std::size_t i = 0; i < plan.jointNames().size(); ++i)
@@ -711,7 +722,7 @@ class Certifier {
             ScopedTimer timer(stats_.hull_s, time_stages_);
             ++stats_.hull_queries;
             ++queries_;
-            dh = hullDistanceLowerBound(A, X_A, *B, X_B);
+            dh = hullDistanceLowerBound(A, X_A, *B, X_B, &gjk_guess_[static_cast<std::size_t>(p)]);
           }
           if (active && dh >= 0 && dh < closest_hull_[static_cast<std::size_t>(p)].second)
             closest_hull_[static_cast<std::size_t>(p)] = {tm, dh};
@@ -849,6 +860,8 @@ class Certifier {
   std::vector<std::vector<std::pair<int, double>>> relative_;      ///< self pairs: relativeJoints()
   /** Per pair: the largest (mesh − hull distance) seen so far, m; infinite before the first. */
   std::vector<double> hull_gap_;
+  /** Per pair: the direction GJK ended with on the pair's last hull query (its next start). */
+  std::vector<Eigen::Vector3d> gjk_guess_;
   /** Per pair: the queried instant of its smallest hull distance, and that distance (m). */
   std::vector<std::pair<double, double>> closest_hull_;
   std::vector<RangeExtrema> joint_range_, base_range_;  ///< per plan joint; base x, y, z

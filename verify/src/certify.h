@@ -87,9 +87,12 @@ BodyDistance meshDistanceFcl(const BodyGeometry& a, const Eigen::Isometry3d& X_W
                              const BodyGeometry& b, const Eigen::Isometry3d& X_WB);
 
 /** Lower bound of the distance between the bodies' convex hulls by FCL's GJK, with its
- *  tolerance subtracted; 0 when they overlap; -1 when a body has no hull. */
+ *  tolerance subtracted; 0 when they overlap; -1 when a body has no hull. With `guess`, GJK
+ *  starts from that direction and leaves the one it ended with there (a warm start for the
+ *  pair's next query; the bound does not depend on it beyond GJK's tolerance). */
 double hullDistanceLowerBound(const BodyGeometry& a, const Eigen::Isometry3d& X_WA,
-                              const BodyGeometry& b, const Eigen::Isometry3d& X_WB);
+                              const BodyGeometry& b, const Eigen::Isometry3d& X_WB,
+                              Eigen::Vector3d* guess = nullptr);
 
 /** The 3D oracle of the sagittal cross-validation: true when the link's mesh is closer than
  *  options.obstacle_margin_m to an obstacle's at t (FCL mesh distance at the link pose the
