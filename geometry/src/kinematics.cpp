@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 namespace clearstep {
 
@@ -83,6 +84,46 @@ void forwardKinematics(const RobotModel& model, const Eigen::Isometry3d& X_WB,
   X_WL.resize(model.links().size());
   X_WL[static_cast<std::size_t>(model.rootLink())] = X_WB;
   for (const Joint& j : model.joints()) {
+    const double qj = j.q_index >= 0 ? q[j.q_index] : 0.0;
+    childPose(X_WL[static_cast<std::size_t>(j.parent_link)], j, qj,
+              X_WL[static_cast<std::size_t>(j.child_link)]);
+  }
+}
+
+std::vector<int> jointsPosing(const RobotModel& model, const std::vector<int>& links) {
+  std::vector<char> needed(model.joints().size(), 0);
+  for (int l : links)
+    for (int j = model.links().at(static_cast<std::size_t>(l)).parent_joint; j >= 0;
+         j = model
+                 .links()[static_cast<std::size_t>(
+                     model.joints()[static_cast<std::size_t>(j)].parent_link)]
+                 .parent_joint)
+      needed[static_cast<std::size_t>(j)] = 1;
+  std::vector<int> out;
+  for (std::size_t j = 0; j < needed.size(); ++j)
+    if (needed[j]) out.push_back(static_cast<int>(j));
+  return out;
+}
+
+void forwardKinematics(const RobotModel& model, const Eigen::Isometry3d& X_WB,
+                       const Eigen::VectorXd& q, std::vector<Eigen::Isometry3d>& X_WL,
+                       const std::vector<int>& joints) {
+  checkConfiguration("forwardKinematics", model, X_WB, q);
+  X_WL.resize(model.links().size());
+  X_WL[static_cast<std::size_t>(model.rootLink())] = X_WB;
+  for (std::size_t k = 0; k < joints.size(); ++k) {
+    const int ji = joints[k];
+    if (ji < 0 || static_cast<std::size_t>(ji) >= model.joints().size() ||
+        (k > 0 && ji <= joints[k - 1]))
+      throw std::invalid_argument("forwardKinematics(): joint list entry " + std::to_string(k) +
+                                  " = " + std::to_string(ji) +
+                                  " is out of range or not in model order");
+    const Joint& j = model.joints()[static_cast<std::size_t>(ji)];
+    const int pj = model.links()[static_cast<std::size_t>(j.parent_link)].parent_joint;
+    if (pj >= 0 && !std::binary_search(joints.begin(), joints.begin() + static_cast<long>(k), pj))
+      throw std::invalid_argument(
+          "forwardKinematics(): joint '" + j.name + "' is listed but not the joint '" +
+          model.joints()[static_cast<std::size_t>(pj)].name + "' that poses its parent link");
     const double qj = j.q_index >= 0 ? q[j.q_index] : 0.0;
     childPose(X_WL[static_cast<std::size_t>(j.parent_link)], j, qj,
               X_WL[static_cast<std::size_t>(j.child_link)]);

@@ -138,7 +138,7 @@ double selfClearance(const RobotModel& model, const SelfClearance& sc,
       const auto& b = sc.bodies[i];
       const Eigen::Isometry3d& X = X_WL[static_cast<std::size_t>(b.link)];
       posed[i].resize(b.p_L.size());
-      for (std::size_t k = 0; k < b.p_L.size(); ++k) posed[i][k] = X * b.p_L[k];
+      for (std::size_t k = 0; k < b.p_L.size(); ++k) posed[i][k] = transformPoint(X, b.p_L[k]);
     }
     return posed[i];
   };

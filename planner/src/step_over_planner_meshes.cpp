@@ -9,6 +9,8 @@
 // the projected solid's distance.
 #include "step_over_planner_internal.h"
 
+#include <clearstep/geometry/kinematics.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -105,7 +107,7 @@ double legMeshRectDistance(const LegData& leg, const std::vector<Eigen::Isometry
     const double limit = std::min(best, cutoff);
     double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, z0 = x0, z1 = -x0;
     for (const Eigen::Vector3d& c : m.box_L) {
-      const Eigen::Vector3d w = X * c;
+      const Eigen::Vector3d w = transformPoint(X, c);
       x0 = std::min(x0, w.x());
       x1 = std::max(x1, w.x());
       z0 = std::min(z0, w.z());
@@ -114,7 +116,7 @@ double legMeshRectDistance(const LegData& leg, const std::vector<Eigen::Isometry
     if (boxRectDistance(x0, x1, z0, z1, rect) >= limit) continue;
     p.resize(m.p_L.size());
     for (std::size_t k = 0; k < m.p_L.size(); ++k) {
-      const Eigen::Vector3d w = X * m.p_L[k];
+      const Eigen::Vector3d w = transformPoint(X, m.p_L[k]);
       p[k] = Point2(w.x(), w.z());
     }
     double d_mesh = std::numeric_limits<double>::infinity();
@@ -141,7 +143,8 @@ double legMeshLowestZ(const LegData& leg, const std::vector<Eigen::Isometry3d>& 
   double low = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < leg.meshes.size(); ++i) {
     if (leg.meshes[i].link != leg.foot_link) continue;
-    for (const Eigen::Vector3d& v : leg.meshes[i].p_L) low = std::min(low, (X_WM[i] * v).z());
+    for (const Eigen::Vector3d& v : leg.meshes[i].p_L)
+      low = std::min(low, transformPoint(X_WM[i], v).z());
   }
   return low;
 }

@@ -159,7 +159,39 @@ TEST(Kinematics, MatchesIsometryCompositionOnRandomChains) {
           << "trial " << trial << " link " << m.links()[l].name;
       EXPECT_EQ(X[l].matrix().row(3), Eigen::RowVector4d(0, 0, 0, 1));
     }
+    // The subset version poses the links asked for exactly as the full one, and only them (and
+    // their ancestors): the other entries keep what the buffer held.
+    std::uniform_int_distribution<int> pick(0, n);
+    const std::vector<int> wanted{pick(rng), pick(rng)};
+    const std::vector<int> subset = jointsPosing(m, wanted);
+    const Eigen::Isometry3d marker(Eigen::Translation3d(7, 7, 7));
+    std::vector<Eigen::Isometry3d> Y(m.links().size(), marker);
+    forwardKinematics(m, X_WB, q, Y, subset);
+    for (std::size_t l = 0; l < Y.size(); ++l) {
+      const bool ancestor = m.isAncestor(static_cast<int>(l), wanted[0]) ||
+                            m.isAncestor(static_cast<int>(l), wanted[1]);
+      if (ancestor)
+        EXPECT_EQ(Y[l].matrix(), X[l].matrix()) << "trial " << trial << " link " << l;
+      else
+        EXPECT_EQ(Y[l].matrix(), marker.matrix()) << "trial " << trial << " link " << l;
+    }
   }
+}
+
+TEST(Kinematics, SubsetRejectsAnUnorderedOrOpenJointList) {
+  const RobotModel m = testArm();
+  const Eigen::VectorXd q = m.zeroConfiguration();
+  std::vector<Eigen::Isometry3d> X;
+  const std::vector<int> tool = jointsPosing(m, {m.linkIndex("tool")});
+  ASSERT_EQ(tool.size(), 3u);  // shoulder, elbow, fix
+  forwardKinematics(m, Eigen::Isometry3d::Identity(), q, X, tool);
+  const std::vector<int> reversed(tool.rbegin(), tool.rend());
+  EXPECT_THROW(forwardKinematics(m, Eigen::Isometry3d::Identity(), q, X, reversed),
+               std::invalid_argument);
+  const std::vector<int> open{tool[1], tool[2]};  // the shoulder, posing the upper arm, left out
+  EXPECT_THROW(forwardKinematics(m, Eigen::Isometry3d::Identity(), q, X, open),
+               std::invalid_argument);
+  EXPECT_THROW(jointsPosing(m, {99}), std::out_of_range);
 }
 
 TEST(Kinematics, RejectsBadConfiguration) {

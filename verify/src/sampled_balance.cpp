@@ -62,7 +62,8 @@ void angularMomenta(const RobotModel& model, const std::vector<Eigen::Isometry3d
 void linkComs(const RobotModel& model, const std::vector<Eigen::Isometry3d>& X_WL,
               std::vector<Eigen::Vector3d>& p) {
   p.resize(model.links().size());
-  for (std::size_t l = 0; l < p.size(); ++l) p[l] = X_WL[l] * model.links()[l].inertial.p_LCm;
+  for (std::size_t l = 0; l < p.size(); ++l)
+    p[l] = transformPoint(X_WL[l], model.links()[l].inertial.p_LCm);
 }
 
 /** What the ZMP needs of the robot at one instant: link poses, CoMs and angular momenta. */

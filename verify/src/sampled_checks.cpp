@@ -81,8 +81,11 @@ Eigen::VectorXd modelVelocity(const PlanModelMap& map, const PlanState& s, int n
   return out;
 }
 
-PoseEvaluator::PoseEvaluator(const Plan& plan, const RobotModel& model, const PlanModelMap& map)
-    : plan_(plan), model_(model), map_(map) {}
+PoseEvaluator::PoseEvaluator(const Plan& plan, const RobotModel& model, const PlanModelMap& map,
+                             const std::vector<int>& links)
+    : plan_(plan), model_(model), map_(map), all_links_(links.empty()) {
+  if (!all_links_) joints_ = jointsPosing(model, links);
+}
 
 const std::vector<Eigen::Isometry3d>& PoseEvaluator::at(double t, bool velocities) {
   plan_.state(t, s_);
@@ -92,7 +95,10 @@ const std::vector<Eigen::Isometry3d>& PoseEvaluator::at(double t, bool velocitie
     requireStateSize("PoseEvaluator::at", map_, s_, s_.qdot, model_.nq());
     scatter(map_, s_.qdot, model_.nq(), qdot_);
   }
-  forwardKinematics(model_, s_.X_WB, q_, X_WL_);
+  if (all_links_)
+    forwardKinematics(model_, s_.X_WB, q_, X_WL_);
+  else
+    forwardKinematics(model_, s_.X_WB, q_, X_WL_, joints_);
   return X_WL_;
 }
 

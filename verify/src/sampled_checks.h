@@ -52,12 +52,15 @@ Eigen::VectorXd modelVelocity(const PlanModelMap& map, const PlanState& s, int n
  *  with every buffer reused from one call to the next: one per loop (not shared by threads). */
 class PoseEvaluator {
  public:
-  /** The plan, model and map are referenced, not copied. */
-  PoseEvaluator(const Plan& plan, const RobotModel& model, const PlanModelMap& map);
+  /** The plan, model and map are referenced, not copied. With `links`, only those links (and
+   *  the links on their paths from the root) are posed; empty: all links. */
+  PoseEvaluator(const Plan& plan, const RobotModel& model, const PlanModelMap& map,
+                const std::vector<int>& links = {});
 
   /** Evaluates at t (Plan::state(), modelConfiguration(), forwardKinematics()) and returns the
-   *  link poses; they and state(), q(), qdot() stay valid until the next call. qdot() is
-   *  filled only when `velocities` is set. */
+   *  link poses (of the links asked for: the others' entries are not meaningful); they and
+   *  state(), q(), qdot() stay valid until the next call. qdot() is filled only when
+   *  `velocities` is set. */
   const std::vector<Eigen::Isometry3d>& at(double t, bool velocities = false);
 
   const PlanState& state() const { return s_; }
@@ -72,6 +75,8 @@ class PoseEvaluator {
   PlanState s_;
   Eigen::VectorXd q_, qdot_;
   std::vector<Eigen::Isometry3d> X_WL_;
+  bool all_links_ = true;
+  std::vector<int> joints_;  ///< jointsPosing() of the links asked for
 };
 
 /** The sample times: start, start + k sample_period_s (k = 1, 2, ...) strictly before the end,

@@ -80,7 +80,12 @@ void crossValidateSagittal(const Plan& plan, const RobotModel& model, const Robo
 
   const std::vector<double> samples = sampleTimes(plan, options.sample_period_s);
   report.samples = samples.size();
-  PoseEvaluator pe(plan, model, map);
+  std::vector<int> posed_links;  // only the legs' links are posed
+  for (const Part& p : parts) {
+    posed_links.push_back(p.frame_link);
+    posed_links.push_back(p.link);
+  }
+  PoseEvaluator pe(plan, model, map, posed_links);
   std::vector<Point2> posed;
   for (double t : samples) {
     const std::vector<Eigen::Isometry3d>& X_WL = pe.at(t);
@@ -89,7 +94,7 @@ void crossValidateSagittal(const Plan& plan, const RobotModel& model, const Robo
       const Eigen::Isometry3d& X_WF = X_WL[static_cast<std::size_t>(part.frame_link)];
       posed.clear();
       for (const Point2& p : *part.outline) {
-        const Eigen::Vector3d p_W = X_WF * Eigen::Vector3d(p.x(), 0.0, p.y());
+        const Eigen::Vector3d p_W = transformPoint(X_WF, Eigen::Vector3d(p.x(), 0.0, p.y()));
         posed.emplace_back(p_W.x(), p_W.z());
       }
       const bool unsafe2d = intersectsAny(posed, rects);

@@ -46,7 +46,9 @@ void checkStance(const Plan& plan, const RobotModel& model, const RobotProfile& 
       Eigen::Vector3d(profile.toe_length, w, 0), Eigen::Vector3d(profile.toe_length, -w, 0),
       Eigen::Vector3d(-profile.heel_length, -w, 0), Eigen::Vector3d(-profile.heel_length, w, 0)};
   std::size_t checked = 0;
-  PoseEvaluator pe(plan, model, map);
+  PoseEvaluator pe(
+      plan, model, map,  // only the feet are posed
+      {model.linkIndex(profile.right_leg.foot_link), model.linkIndex(profile.left_leg.foot_link)});
   for (std::size_t k = 0; k < plan.support().size(); ++k) {
     const SupportInterval& iv = plan.support()[k];
     const double tb = std::max(iv.t_begin, plan.startTime());
@@ -121,7 +123,10 @@ void checkStance(const Plan& plan, const RobotModel& model, const RobotProfile& 
 void checkKinematics(const Plan& plan, const RobotModel& model, const PlanModelMap& map,
                      const VerifyOptions& options, VerificationReport& report) {
   std::size_t checked = 0;
-  PoseEvaluator pe(plan, model, map);
+  std::vector<int> tracked;  // only the tracked links are posed
+  for (const FrameTrack& track : plan.targets)
+    if (const std::optional<int> link = model.findLink(track.link)) tracked.push_back(*link);
+  PoseEvaluator pe(plan, model, map, tracked);
   for (std::size_t k = 0; k < plan.targets.size(); ++k) {
     const FrameTrack& track = plan.targets[k];
     const std::string which =

@@ -15,6 +15,16 @@
 
 namespace clearstep {
 
+/** X * p, for hot loops over many points: the same arithmetic as Eigen's Isometry3d * Vector3d
+ *  in plain scalars that the compiler inlines (Eigen's product goes through its generic
+ *  transform path, an out-of-line call at -O2). */
+inline Eigen::Vector3d transformPoint(const Eigen::Isometry3d& X, const Eigen::Vector3d& p) {
+  const double* m = X.data();  // the 4x4 matrix, column-major
+  return {m[0] * p[0] + m[4] * p[1] + m[8] * p[2] + m[12],
+          m[1] * p[0] + m[5] * p[1] + m[9] * p[2] + m[13],
+          m[2] * p[0] + m[6] * p[1] + m[10] * p[2] + m[14]};
+}
+
 /** X_WL for every link, indexed like RobotModel::links().
  *  @throws std::invalid_argument when q has the wrong size or a non-finite entry. */
 std::vector<Eigen::Isometry3d> forwardKinematics(const RobotModel& model,
@@ -24,6 +34,20 @@ std::vector<Eigen::Isometry3d> forwardKinematics(const RobotModel& model,
 /** Same, writing into `X_WL` (resized), for callers that keep a per-thread buffer. */
 void forwardKinematics(const RobotModel& model, const Eigen::Isometry3d& X_WB,
                        const Eigen::VectorXd& q, std::vector<Eigen::Isometry3d>& X_WL);
+
+/** The joints (fixed ones included) on the paths from the root to `links`, in model order: what
+ *  the subset forwardKinematics() below needs to pose those links.
+ *  @throws std::out_of_range for a link index outside the model. */
+std::vector<int> jointsPosing(const RobotModel& model, const std::vector<int>& links);
+
+/** forwardKinematics() of the listed joints only (as jointsPosing() gives them), for callers
+ *  that need a few links' poses: the root and the listed joints' child links are posed, the
+ *  other entries of X_WL keep their values (X_WL is resized to the link count).
+ *  @throws std::invalid_argument as the full version does, and when the list is not in model
+ *  order or a listed joint's parent link is posed by no listed joint (nor is the root). */
+void forwardKinematics(const RobotModel& model, const Eigen::Isometry3d& X_WB,
+                       const Eigen::VectorXd& q, std::vector<Eigen::Isometry3d>& X_WL,
+                       const std::vector<int>& joints);
 
 /** Whole-body centre of mass p_WCm (m) from link poses. @throws std::invalid_argument when the
  *  model has zero total mass or the pose count is wrong. */
