@@ -39,8 +39,38 @@ int signWithinRounding(const Polynomial& p, double t) {
   return v > 0 ? 1 : -1;
 }
 
-/** The single root of p in (lo, hi), where p(lo) and p(hi) have strictly opposite signs. */
+/** Moves the bracket end that has the sign of p(x) to x (x inside the bracket); true when p(x)
+ *  is exactly 0. */
+bool narrow(const Polynomial& p, double x, double& lo, double& hi, int sign_lo) {
+  const double v = p.value(x);
+  if (v == 0) {
+    lo = hi = x;
+    return true;
+  }
+  ((v > 0) == (sign_lo > 0) ? lo : hi) = x;
+  return false;
+}
+
+/** The single root of p in (lo, hi), where p(lo) and p(hi) have strictly opposite signs (p is
+ *  monotone there): bisection down to adjacent doubles. Newton steps from the midpoint first
+ *  shrink the bracket (each step only replaces a bracket end by a point with the same sign, so
+ *  the bracket stays valid whatever Newton does), then a bracket of about 1e-12 of the root's
+ *  scale around Newton's estimate is tried: bisection then needs about 40 steps fewer. */
 double bisect(const Polynomial& p, double lo, double hi, int sign_lo) {
+  double x = 0.5 * (lo + hi);
+  for (int it = 0; it < 4; ++it) {
+    const double d = p.derivativeValue(x, 1);
+    if (!(std::abs(d) > 0)) break;
+    const double next = x - p.value(x) / d;
+    if (!(next > lo && next < hi)) break;
+    x = next;
+  }
+  if (x > lo && x < hi) {
+    if (narrow(p, x, lo, hi, sign_lo)) return x;
+    const double step = 1e-12 * std::max(std::abs(x), hi - lo) + 1e-300;
+    const double other = lo == x ? std::min(hi, x + step) : std::max(lo, x - step);
+    if (other > lo && other < hi && narrow(p, other, lo, hi, sign_lo)) return other;
+  }
   for (int it = 0; it < 200; ++it) {
     const double mid = 0.5 * (lo + hi);
     if (!(mid > lo && mid < hi)) break;  // adjacent doubles: converged
