@@ -465,19 +465,29 @@ class Certifier {
       if (spec.kind == CheckKind::Floor) continue;
       const std::vector<Eigen::Isometry3d>& X_WL = pose_.at(t);
       const BodyGeometry& A = cm_.links[static_cast<std::size_t>(spec.body_a)];
-      const BodyGeometry& B = spec.kind == CheckKind::SelfCollision
-                                  ? cm_.links[static_cast<std::size_t>(spec.body_b)]
-                                  : cm_.obstacles[static_cast<std::size_t>(spec.body_b)];
-      const Eigen::Isometry3d X_B = spec.kind == CheckKind::SelfCollision
-                                        ? X_WL[static_cast<std::size_t>(B.link)]
-                                        : Eigen::Isometry3d::Identity();
+      const auto [B, X_B] = otherBody(spec, X_WL);
       try {
-        const BodyDistance bd = meshDistanceFcl(A, X_WL[static_cast<std::size_t>(A.link)], B, X_B);
+        const BodyDistance bd = meshDistanceFcl(A, X_WL[static_cast<std::size_t>(A.link)], *B, X_B);
         ++stats_.mesh_queries;
         record(static_cast<int>(p), t, bd.distance, &bd);
       } catch (...) {
         // No measurement: min_distance stays what the queries saw (nothing is decided here).
       }
+    }
+  }
+
+  /** A pair's second body and its pose: the other link (posed by X_WL), the obstacle (in W), or
+   *  none for the floor. */
+  std::pair<const BodyGeometry*, Eigen::Isometry3d> otherBody(
+      const PairSpec& spec, const std::vector<Eigen::Isometry3d>& X_WL) const {
+    const auto b = static_cast<std::size_t>(spec.body_b);
+    switch (spec.kind) {
+      case CheckKind::SelfCollision:
+        return {&cm_.links[b], X_WL[static_cast<std::size_t>(cm_.links[b].link)]};
+      case CheckKind::Obstacle:
+        return {&cm_.obstacles[b], Eigen::Isometry3d::Identity()};
+      default:
+        return {nullptr, Eigen::Isometry3d::Identity()};
     }
   }
 
@@ -639,19 +649,14 @@ class Certifier {
       const BodyGeometry& A = cm_.links[static_cast<std::size_t>(spec.body_a)];
       const Eigen::Isometry3d& X_A = X_WL[static_cast<std::size_t>(A.link)];
       double mu = mu_[static_cast<std::size_t>(spec.body_a)];
-      const BodyGeometry* B = nullptr;
-      Eigen::Isometry3d X_B = Eigen::Isometry3d::Identity();
+      const auto [B, X_B] = otherBody(spec, X_WL);
       if (spec.kind == CheckKind::SelfCollision) {
-        B = &cm_.links[static_cast<std::size_t>(spec.body_b)];
-        X_B = X_WL[static_cast<std::size_t>(B->link)];
         // The distance of two links changes only with their relative motion: bound it by the
         // joints between them (never more than the sum of their absolute bounds).
         double relative = 0;
         for (const auto& [j, lever] : relative_[static_cast<std::size_t>(p)])
           relative += excursion_[static_cast<std::size_t>(j)] * lever;
         mu = std::min(mu + mu_[static_cast<std::size_t>(spec.body_b)], relative);
-      } else if (spec.kind == CheckKind::Obstacle) {
-        B = &cm_.obstacles[static_cast<std::size_t>(spec.body_b)];
       }
       const double need = spec.margin + mu;
       const double guard = std::max(kMeshGuard, opt_.ambiguity_band_m);
