@@ -8,6 +8,8 @@
 //   (c) BM_NaiveDenseDistance    FCL mesh distance of every pair at every 1 ms sample.
 // (c) is measured on every kNaiveStride-th sample and its time extrapolated to all samples
 // (manual time = measured time x samples / measured samples); its label says so.
+// BM_PlanStateAtSamples and BM_ForwardKinematicsAtSamples time the two primitives every sampled
+// check evaluates at each 1 ms sample (Plan::state(), whole-body forwardKinematics()).
 // BM_VerifyStages runs the stages of verify() one by one and reports their times and the
 // certification's per-stage counts as counters (one iteration per repetition). The link
 // geometry (BVHs, hulls) is cached per process after the first verify() of a model: every
