@@ -25,10 +25,10 @@ namespace clearstep::detail {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-/** GJK on the hulls converges to within its tolerance from above; subtract it (twice, plus a
- *  rounding allowance) so the hull distance stays a lower bound. */
+/** GJK's stopping tolerance on the hulls (its result only gives the direction of the bound). */
 constexpr double kGjkTolerance = 1e-7;
-constexpr double kGjkGuard = 2 * kGjkTolerance + 1e-9;
+/** Rounding allowance of the separating-axis gap (dot products of coordinates of a few m). */
+constexpr double kAxisGuard = 1e-9;
 /** FCL's triangle distances are exact up to rounding; a distance must exceed the required one
  *  by at least this much (or the ambiguity band, if larger) to certify. */
 constexpr double kMeshGuard = 1e-9;
@@ -135,27 +135,40 @@ BodyDistance meshDistanceFcl(const BodyGeometry& a, const Eigen::Isometry3d& X_W
   return out;
 }
 
+namespace {
+
+/** max over the body's hull vertices v of d_W . (X v): its support value in direction d_W. */
+double supportValue(const BodyGeometry& g, const Eigen::Isometry3d& X, const Eigen::Vector3d& d_W) {
+  const Eigen::Vector3d d = X.linear().transpose() * d_W;  // in the body frame
+  double best = -kInf;
+  for (const Eigen::Vector3d& v : g.hull_vertices) best = std::max(best, d.dot(v));
+  return best + d_W.dot(X.translation());
+}
+
+}  // namespace
+
 double hullDistanceLowerBound(const BodyGeometry& a, const Eigen::Isometry3d& X_WA,
-                              const BodyGeometry& b, const Eigen::Isometry3d& X_WB,
-                              Eigen::Vector3d* guess) {
-  if (!a.hull || !b.hull) return -1;
-  fcl::DistanceRequestd req;
-  req.gjk_solver_type = fcl::GST_INDEP;
+                              const BodyGeometry& b, const Eigen::Isometry3d& X_WB) {
+  if (!a.hull || !b.hull || a.hull_vertices.empty() || b.hull_vertices.empty()) return -1;
+  fcl::DistanceRequestd req(true);  // with the nearest points
+  req.gjk_solver_type = fcl::GST_LIBCCD;
   req.distance_tolerance = kGjkTolerance;
-  // fcl::distance() with this request builds this solver; made here, it can start GJK from the
-  // caller's direction (the pair's last query) and hand back the one it ends with.
-  fcl::detail::GJKSolver_indep<double> solver;
-  solver.gjk_tolerance = req.distance_tolerance;
-  if (guess) {
-    solver.enableCachedGuess(true);
-    solver.setCachedGuess(*guess);
-  }
   fcl::DistanceResultd res;
-  fcl::distance(a.hull.get(), toFcl(X_WA), b.hull.get(), toFcl(X_WB), &solver, req, res);
-  if (guess) *guess = solver.getCachedGuess();
+  fcl::distance(a.hull.get(), toFcl(X_WA), b.hull.get(), toFcl(X_WB), req, res);
   injectFault(DistanceQuery::Hull, res.min_distance);
   if (!std::isfinite(res.min_distance)) return 0;  // fail closed: no bound
-  return std::max(0.0, res.min_distance - kGjkGuard);
+  if (res.min_distance <= 0) return 0;
+  // GJK's distance is not itself a bound (libccd stops when an iteration improves it by less
+  // than the tolerance, which does not bound its error). The separating-axis gap along the
+  // direction between its nearest points is one: for any unit u, the hulls are at least
+  // min_b u.b - max_a u.a apart. With GJK converged, u is the closest direction and the gap is
+  // the distance; a poor u only makes the bound weaker.
+  Eigen::Vector3d u = res.nearest_points[1] - res.nearest_points[0];
+  const double n = u.norm();
+  if (!std::isfinite(n) || !(n > 0)) return 0;
+  u /= n;
+  const double gap = -supportValue(b, X_WB, -u) - supportValue(a, X_WA, u);
+  return std::max(0.0, gap - kAxisGuard);
 }
 
 double facingVertexDistance(const BodyGeometry& a, const Eigen::Isometry3d& X_WA,
@@ -369,7 +382,6 @@ class Certifier {
         certified_(pairs.size()),
         relative_(pairs.size()),
         hull_gap_(pairs.size(), kInf),
-        gjk_guess_(pairs.size(), Eigen::Vector3d::UnitX()),
         closest_hull_(pairs.size(), {0.0, kInf}),
         pose_(plan, model, map) {
     for (std::size_t i = 0; i < plan.jointNames().size(); ++i)
@@ -727,7 +739,7 @@ class Certifier {
             ScopedTimer timer(stats_.hull_s, time_stages_);
             ++stats_.hull_queries;
             ++queries_;
-            dh = hullDistanceLowerBound(A, X_A, *B, X_B, &gjk_guess_[static_cast<std::size_t>(p)]);
+            dh = hullDistanceLowerBound(A, X_A, *B, X_B);
           }
           if (active && dh >= 0 && dh < closest_hull_[static_cast<std::size_t>(p)].second)
             closest_hull_[static_cast<std::size_t>(p)] = {tm, dh};
@@ -865,8 +877,6 @@ class Certifier {
   std::vector<std::vector<std::pair<int, double>>> relative_;      ///< self pairs: relativeJoints()
   /** Per pair: the largest (mesh − hull distance) seen so far, m; infinite before the first. */
   std::vector<double> hull_gap_;
-  /** Per pair: the direction GJK ended with on the pair's last hull query (its next start). */
-  std::vector<Eigen::Vector3d> gjk_guess_;
   /** Per pair: the queried instant of its smallest hull distance, and that distance (m). */
   std::vector<std::pair<double, double>> closest_hull_;
   std::vector<RangeExtrema> joint_range_, base_range_;  ///< per plan joint; base x, y, z

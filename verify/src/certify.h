@@ -86,13 +86,12 @@ struct BodyDistance {
 BodyDistance meshDistanceFcl(const BodyGeometry& a, const Eigen::Isometry3d& X_WA,
                              const BodyGeometry& b, const Eigen::Isometry3d& X_WB);
 
-/** Lower bound of the distance between the bodies' convex hulls by FCL's GJK, with its
- *  tolerance subtracted; 0 when they overlap; -1 when a body has no hull. With `guess`, GJK
- *  starts from that direction and leaves the one it ended with there (a warm start for the
- *  pair's next query; the bound does not depend on it beyond GJK's tolerance). */
+/** Lower bound of the distance between the bodies' convex hulls: the separating-axis gap of
+ *  their hull vertices along the direction between the nearest points that FCL's GJK (libccd)
+ *  finds, less a rounding allowance; 0 when they overlap or GJK fails; -1 when a body has no
+ *  hull. */
 double hullDistanceLowerBound(const BodyGeometry& a, const Eigen::Isometry3d& X_WA,
-                              const BodyGeometry& b, const Eigen::Isometry3d& X_WB,
-                              Eigen::Vector3d* guess = nullptr);
+                              const BodyGeometry& b, const Eigen::Isometry3d& X_WB);
 
 /** The 3D oracle of the sagittal cross-validation: true when the link's mesh is closer than
  *  options.obstacle_margin_m to an obstacle's at t (FCL mesh distance at the link pose the
