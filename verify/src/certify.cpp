@@ -137,12 +137,20 @@ BodyDistance meshDistanceFcl(const BodyGeometry& a, const Eigen::Isometry3d& X_W
 
 namespace {
 
-/** max over the body's hull vertices v of d_W . (X v): its support value in direction d_W. */
-double supportValue(const BodyGeometry& g, const Eigen::Isometry3d& X, const Eigen::Vector3d& d_W) {
+/** The body's hull vertex (a mesh vertex too) farthest in direction d_W, posed in W. */
+Eigen::Vector3d supportVertex(const BodyGeometry& g, const Eigen::Isometry3d& X,
+                              const Eigen::Vector3d& d_W) {
   const Eigen::Vector3d d = X.linear().transpose() * d_W;  // in the body frame
-  double best = -kInf;
-  for (const Eigen::Vector3d& v : g.hull_vertices) best = std::max(best, d.dot(v));
-  return best + d_W.dot(X.translation());
+  std::size_t best = 0;
+  double best_dot = -kInf;
+  for (std::size_t i = 0; i < g.hull_vertices.size(); ++i) {
+    const double v = d.dot(g.hull_vertices[i]);
+    if (v > best_dot) {
+      best_dot = v;
+      best = i;
+    }
+  }
+  return X * g.hull_vertices[best];
 }
 
 }  // namespace
@@ -167,7 +175,7 @@ double hullDistanceLowerBound(const BodyGeometry& a, const Eigen::Isometry3d& X_
   const double n = u.norm();
   if (!std::isfinite(n) || !(n > 0)) return 0;
   u /= n;
-  const double gap = -supportValue(b, X_WB, -u) - supportValue(a, X_WA, u);
+  const double gap = u.dot(supportVertex(b, X_WB, -u)) - u.dot(supportVertex(a, X_WA, u));
   return std::max(0.0, gap - kAxisGuard);
 }
 
@@ -176,21 +184,7 @@ double facingVertexDistance(const BodyGeometry& a, const Eigen::Isometry3d& X_WA
   if (a.hull_vertices.empty() || b.hull_vertices.empty()) return kInf;
   Eigen::Vector3d toward = X_WB * b.sphere_center - X_WA * a.sphere_center;
   if (!(toward.squaredNorm() > 0)) toward = Eigen::Vector3d::UnitX();
-  auto farthest = [](const BodyGeometry& g, const Eigen::Isometry3d& X,
-                     const Eigen::Vector3d& d_W) {
-    const Eigen::Vector3d d = X.linear().transpose() * d_W;  // in the body frame
-    std::size_t best = 0;
-    double best_dot = -kInf;
-    for (std::size_t i = 0; i < g.hull_vertices.size(); ++i) {
-      const double v = d.dot(g.hull_vertices[i]);
-      if (v > best_dot) {
-        best_dot = v;
-        best = i;
-      }
-    }
-    return Eigen::Vector3d(X * g.hull_vertices[best]);
-  };
-  return (farthest(a, X_WA, toward) - farthest(b, X_WB, -toward)).norm();
+  return (supportVertex(a, X_WA, toward) - supportVertex(b, X_WB, -toward)).norm();
 }
 
 double floorDistance(const BodyGeometry& a, const Eigen::Isometry3d& X_WA, int* vertex) {
