@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <regex>
 #include <sstream>
 #include <stdexcept>
@@ -62,15 +63,45 @@ double colladaUnitScale(const std::string& path) {
   return scale;
 }
 
+/** The value of attribute `name` in an element's attribute text (name="value", the name
+ *  preceded by white space), or nothing. */
+std::optional<std::string> attributeValue(const std::string& attrs, const std::string& name) {
+  const std::string key = name + "=\"";
+  for (std::size_t at = attrs.find(key); at != std::string::npos; at = attrs.find(key, at + 1)) {
+    if (at > 0 && !std::isspace(static_cast<unsigned char>(attrs[at - 1]))) continue;
+    const std::size_t begin = at + key.size(), end = attrs.find('"', begin);
+    return attrs.substr(begin, (end == std::string::npos ? attrs.size() : end) - begin);
+  }
+  return std::nullopt;
+}
+
 /** assimp 5.2's COLLADA importer loops, allocating gigabytes, on a number list holding a
  *  non-numeric byte or more numbers than its `count` (found by fuzz_mesh: 2.4 GB and minutes
- *  for a 1 kB file). The number lists (<float_array>, <int_array>, <p>, <vcount>, <v>) are
- *  therefore checked first: only number characters, and exactly `count` numbers where given. */
+ *  for a 1 kB file), and reads through a null pointer on a <float_array> without `count`
+ *  (found by fuzz_mesh too). The arrays must have the `count` the COLLADA schema requires of
+ *  them, and the number lists (<float_array>, <int_array>, <p>, <vcount>, <v>) are checked
+ *  before assimp reads them: only number characters, and exactly `count` numbers where given. */
 void checkColladaNumberLists(const std::string& path, std::uintmax_t bytes) {
   std::ifstream in(path, std::ios::binary);
   std::string text(static_cast<std::size_t>(bytes), '\0');
   in.read(text.data(), static_cast<std::streamsize>(text.size()));
   text.resize(static_cast<std::size_t>(in.gcount()));
+  for (const char* tag : {"float_array", "int_array", "bool_array", "Name_array", "IDREF_array"}) {
+    const std::string open = std::string("<") + tag;
+    for (std::size_t at = text.find(open); at != std::string::npos;
+         at = text.find(open, at + open.size())) {
+      const std::size_t name_end = at + open.size();
+      if (name_end >= text.size() || (text[name_end] != '>' && text[name_end] != '/' &&
+                                      !std::isspace(static_cast<unsigned char>(text[name_end]))))
+        continue;  // another element whose name starts the same
+      const std::size_t gt = text.find('>', name_end);
+      const std::string attrs =
+          text.substr(name_end, (gt == std::string::npos ? text.size() : gt) - name_end);
+      if (!attributeValue(attrs, "count"))
+        fail(path, "COLLADA <" + std::string(tag) + "> at byte " + std::to_string(at) +
+                       " has no count attribute (the COLLADA schema requires one)");
+    }
+  }
   for (const char* tag : {"float_array", "int_array", "p", "vcount", "v"}) {
     const std::string open = std::string("<") + tag, close = std::string("</") + tag + ">";
     for (std::size_t at = text.find(open); at != std::string::npos;
@@ -99,12 +130,10 @@ void checkColladaNumberLists(const std::string& path, std::uintmax_t bytes) {
         if (!in_number) ++numbers;
         in_number = true;
       }
-      const std::string attrs = text.substr(name_end, gt - name_end);
-      const std::size_t count_at = attrs.find("count=\"");
-      if (count_at != std::string::npos &&
-          (std::string(tag) == "float_array" || std::string(tag) == "int_array")) {
-        const std::string digits =
-            attrs.substr(count_at + 7, attrs.find('"', count_at + 7) - count_at - 7);
+      const std::optional<std::string> count =
+          attributeValue(text.substr(name_end, gt - name_end), "count");
+      if (count && (std::string(tag) == "float_array" || std::string(tag) == "int_array")) {
+        const std::string& digits = *count;
         if (digits.empty() || digits.size() > 18 ||
             digits.find_first_not_of("0123456789") != std::string::npos ||
             std::stoull(digits) != numbers)

@@ -221,6 +221,14 @@ model_case("mesh_collada_bad_count",
            ["link 'base' <collision>", "meshes/collada_bad_count.dae",
             "<float_array count=\"12\"> holds 24 numbers"],
            note="assimp looped allocating gigabytes on this file (found by fuzz_mesh)")
+write("urdf/meshes/collada_no_count.dae",
+      open(os.path.join(HERE, "..", "fuzz", "corpus", "mesh", "regression_collada_no_count"),
+           "rb").read()[1:])
+model_case("mesh_collada_no_count",
+           urdf(link("base", geom='<mesh filename="meshes/collada_no_count.dae"/>')),
+           ["link 'base' <collision>", "meshes/collada_no_count.dae", "COLLADA <float_array>",
+            "has no count attribute"],
+           note="assimp read through a null pointer on this file (found by fuzz_mesh)")
 model_case("no_collision_geometry", urdf(link("base", geom="")),
            ["none (no collision geometry)"], exit=0,
            note="the summary printed +-1.8e308 bounds for an empty box (fixed)")
