@@ -35,6 +35,9 @@ struct FeasibilityArgs {
   int budget = 0;
   int jobs = 0;
   long seed = -1;  ///< -1: the default
+  double clearance = FeasibilityOptions().clearance;
+  double balance_margin = FeasibilityOptions().balance_margin;
+  double min_knee_deg = FeasibilityOptions().min_knee_flexion * 180.0 / 3.14159265358979323846;
   bool quiet = false;
 };
 
@@ -163,6 +166,9 @@ void run(const FeasibilityArgs& args) {
                                      defaults.global_evaluations));
   }
   options.jobs = args.jobs;
+  options.clearance = args.clearance;
+  options.balance_margin = args.balance_margin;
+  options.min_knee_flexion = args.min_knee_deg * 3.14159265358979323846 / 180.0;
   if (args.seed >= 0) options.seed = static_cast<unsigned>(args.seed);
   validateFeasibilityOptions(options);
   const std::string out_path =
@@ -258,6 +264,16 @@ void addFeasibilityCommand(CLI::App& app, int* exit_code) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--seed", args->seed, "Base random seed (default 20050802)")
       ->check(CLI::Range(0L, 4294967295L));
+  cmd->add_option("--clearance", args->clearance,
+                  "Separation every sagittal leg part keeps from the obstacle, m (0: touching is "
+                  "the limit, as in the paper's model)")
+      ->capture_default_str();
+  cmd->add_option("--balance-margin", args->balance_margin,
+                  "The CoM stays this far inside the supporting sole(s), m")
+      ->capture_default_str();
+  cmd->add_option("--min-knee", args->min_knee_deg,
+                  "Lower bound of the knee flexion in every snapshot, deg")
+      ->capture_default_str();
   cmd->add_flag("--quiet", args->quiet, "No progress bar");
   cmd->callback([args, exit_code] {
     run(*args);
