@@ -460,6 +460,9 @@ feasibility_case("nested_integer", {"global_evaluations": "@NESTED@"},
                  ["'options.global_evaluations'", "must be an integer", "[[[[[[[[[...]]]]]]]]]"])
 feasibility_case("string_integer", {"global_restarts": "6"},
                  ["'options.global_restarts'", "must be an integer", '"6"'])
+case("feasibility_clearance_out_of_range",
+     ["feasibility", "--depths", "0.05", "--clearance", "0.5", "--out", "{out}/table.json"],
+     ["validateFeasibilityOptions()", "clearance = 0.5", "[0, 0.1]"], output="table.json")
 
 # ------------------------------------------------------------------------------------------
 # CSV import (`clearstep verify FILE --csv --obstacle OBST --obstacle-x 0.3 --json OUT`)
