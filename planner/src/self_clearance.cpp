@@ -9,6 +9,7 @@
 #include "step_over_planner_internal.h"
 
 #include <clearstep/geometry/kinematics.h>
+#include <clearstep/geometry/link_hulls.h>
 #include <clearstep/geometry/mesh.h>
 
 #include <algorithm>
@@ -93,17 +94,14 @@ SelfClearance makeSelfClearance(const RobotModel& model, const RobotProfile& pro
                            static_cast<int>(l)))
         moved_by[j][l] = moved[l] = true;
   std::vector<int> body_of(nl, -1);
+  const auto geometry = linkCollisionGeometry(model);  // qhull once per model and process
   for (std::size_t l = 0; l < nl; ++l) {
-    const Link& link = model.links()[l];
-    if (link.collision.empty()) continue;
+    const LinkCollisionGeometry& g = (*geometry)[l];
+    if (g.mesh.vertices.empty()) continue;
     SelfClearance::Body b;
     b.link = static_cast<int>(l);
-    for (const LinkGeometry& g : link.collision)
-      for (const Eigen::Vector3d& v : g.mesh->vertices) b.p_L.push_back(g.X_LG * v);
-    if (b.p_L.empty()) continue;
     // Only the hull's vertices matter to the bound (the same hull): often far fewer.
-    TriangleMesh hull = clearstep::convexHull(b.p_L);
-    if (!hull.vertices.empty()) b.p_L = std::move(hull.vertices);
+    b.p_L = g.hull.vertices.empty() ? g.mesh.vertices : g.hull.vertices;
     Eigen::AlignedBox3d box;
     for (const Eigen::Vector3d& p : b.p_L) box.extend(p);
     b.centre_L = box.center();

@@ -1,8 +1,10 @@
 #include "collision_model.h"
 
+#include <clearstep/geometry/link_hulls.h>
+#include <clearstep/geometry/recent_cache.h>
+
 #include <algorithm>
 #include <cstdio>
-#include <mutex>
 #include <stdexcept>
 
 namespace clearstep::detail {
@@ -23,13 +25,12 @@ std::shared_ptr<BvhModel> makeBvh(const TriangleMesh& mesh) {
 
 namespace {
 
-BodyGeometry makeBody(std::string name, int link, TriangleMesh mesh) {
+BodyGeometry makeBody(std::string name, int link, TriangleMesh mesh, const TriangleMesh& hull) {
   BodyGeometry b;
   b.name = std::move(name);
   b.link = link;
   b.mesh = std::move(mesh);
   b.bvh = makeBvh(b.mesh);
-  const TriangleMesh hull = convexHull(b.mesh.vertices);
   if (!hull.triangles.empty()) {
     b.hull_vertices = hull.vertices;
     auto verts =
@@ -55,66 +56,27 @@ struct LinkBodies {
   std::vector<int> body_of_link;
 };
 
-LinkBodies buildLinkBodies(const RobotModel& model) {
+LinkBodies buildLinkBodies(const RobotModel& model,
+                           const std::vector<LinkCollisionGeometry>& geometry) {
   LinkBodies out;
   const std::size_t n_links = model.links().size();
   out.body_of_link.assign(n_links, -1);
   for (std::size_t l = 0; l < n_links; ++l) {
-    const Link& link = model.links()[l];
-    if (link.collision.empty()) continue;
-    TriangleMesh mesh;
-    for (const LinkGeometry& g : link.collision) append(mesh, transformed(*g.mesh, g.X_LG));
+    if (model.links()[l].collision.empty()) continue;
     out.body_of_link[l] = static_cast<int>(out.links.size());
-    out.links.push_back(makeBody(link.name, static_cast<int>(l), std::move(mesh)));
+    out.links.push_back(
+        makeBody(model.links()[l].name, static_cast<int>(l), geometry[l].mesh, geometry[l].hull));
   }
   return out;
 }
 
-/** Everything the link bodies depend on, byte for byte: link names, and each collision mesh's
- *  vertices, triangles and pose (so equal keys mean equal geometry; no hash to collide). */
-std::string linkBodiesKey(const RobotModel& model) {
-  std::string key = model.name();
-  auto bytes = [&key](const void* data, std::size_t n) {
-    key.append(static_cast<const char*>(data), n);
-  };
-  key += '\0';
-  for (const Link& link : model.links()) {
-    key += link.name;
-    key += '\0';
-    for (const LinkGeometry& g : link.collision) {
-      const std::size_t nv = g.mesh->vertices.size(), nt = g.mesh->triangles.size();
-      bytes(&nv, sizeof nv);
-      bytes(&nt, sizeof nt);
-      for (const Eigen::Vector3d& v : g.mesh->vertices) bytes(v.data(), 3 * sizeof(double));
-      for (const auto& t : g.mesh->triangles) bytes(t.data(), sizeof t);
-      bytes(g.X_LG.matrix().data(), 16 * sizeof(double));
-    }
-    key += '\1';
-  }
-  return key;
-}
-
+/** The link bodies (with their FCL BVHs and hulls) of the model's collision geometry, keyed by
+ *  the shared geometry itself: an entry holds it, so its address is not reused while cached. */
 std::shared_ptr<const LinkBodies> cachedLinkBodies(const RobotModel& model) {
-  constexpr std::size_t kModels = 4;
-  static std::mutex mutex;
-  static std::vector<std::pair<std::string, std::shared_ptr<const LinkBodies>>> cache;
-  std::string key = linkBodiesKey(model);
-  {
-    std::lock_guard<std::mutex> lock(mutex);
-    for (std::size_t i = 0; i < cache.size(); ++i)
-      if (cache[i].first == key) {
-        auto hit = cache[i].second;
-        std::rotate(cache.begin(), cache.begin() + static_cast<std::ptrdiff_t>(i),
-                    cache.begin() + static_cast<std::ptrdiff_t>(i) + 1);  // most recent first
-        return hit;
-      }
-  }
-  // Built outside the lock (two threads may both build the same model: harmless).
-  auto built = std::make_shared<const LinkBodies>(buildLinkBodies(model));
-  std::lock_guard<std::mutex> lock(mutex);
-  cache.insert(cache.begin(), {std::move(key), built});
-  if (cache.size() > kModels) cache.pop_back();
-  return built;
+  using Geometry = std::shared_ptr<const std::vector<LinkCollisionGeometry>>;
+  static RecentCache<Geometry, LinkBodies> cache;
+  const Geometry geometry = linkCollisionGeometry(model);
+  return cache.get(geometry, [&] { return buildLinkBodies(model, *geometry); });
 }
 
 CollisionModel finishCollisionModel(const RobotModel& model, const Scene& scene,
@@ -129,7 +91,9 @@ CollisionModel finishCollisionModel(const RobotModel& model, const Scene& scene,
   for (const SceneBox& box : scene.obstacles) {
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
     X.translation() = box.p_WC;
-    cm.obstacles.push_back(makeBody(box.name, -1, transformed(makeBox(box.size), X)));
+    TriangleMesh mesh = transformed(makeBox(box.size), X);
+    const TriangleMesh hull = convexHull(mesh.vertices);
+    cm.obstacles.push_back(makeBody(box.name, -1, std::move(mesh), hull));
   }
   // Lever arms: the distance from joint j's frame origin to link l's frame origin is at most the
   // sum of the joint offsets after j on the path (plus prismatic travel); add the link radius.
@@ -162,7 +126,8 @@ CollisionModel buildCollisionModel(const RobotModel& model, const Scene& scene) 
 }
 
 CollisionModel buildCollisionModelUncached(const RobotModel& model, const Scene& scene) {
-  return finishCollisionModel(model, scene, buildLinkBodies(model));
+  return finishCollisionModel(model, scene,
+                              buildLinkBodies(model, buildLinkCollisionGeometry(model)));
 }
 
 }  // namespace clearstep::detail

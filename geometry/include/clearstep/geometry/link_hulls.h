@@ -1,0 +1,36 @@
+#pragma once
+/** @file
+ * Each link's collision geometry as one mesh and its convex hull, computed once per distinct
+ * geometry in a process: the planner's self-clearance bound and the verifier's first distance
+ * bounds both start from these hulls, and qhull is too slow to run on every plan() call.
+ */
+#include <clearstep/geometry/mesh.h>
+#include <clearstep/geometry/robot_model.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace clearstep {
+
+/** One link's collision geometry in its link frame. */
+struct LinkCollisionGeometry {
+  TriangleMesh mesh;  ///< all the link's collision shapes, each posed by its X_LG, appended
+  TriangleMesh hull;  ///< convexHull(mesh.vertices): empty when degenerate (see convexHull())
+};
+
+/** Index = link index; links without collision geometry get empty meshes. The result is shared
+ *  from a process-wide cache of the 4 most recently used geometries, keyed by
+ *  collisionGeometryKey() (equal keys mean equal geometry: no hash that could collide).
+ *  Thread-safe. */
+std::shared_ptr<const std::vector<LinkCollisionGeometry>> linkCollisionGeometry(
+    const RobotModel& model);
+
+/** The same, built now without the cache (for tests that compare the two). */
+std::vector<LinkCollisionGeometry> buildLinkCollisionGeometry(const RobotModel& model);
+
+/** Everything linkCollisionGeometry() depends on, byte for byte: the model and link names, and
+ *  each collision mesh's vertices, triangles and pose. */
+std::string collisionGeometryKey(const RobotModel& model);
+
+}  // namespace clearstep
