@@ -40,8 +40,16 @@ struct LegMesh {
   int path_index = -1;  ///< index into LegData::path of the joint whose child the link is
   std::string part;     ///< "thigh", "shank", "ankle", "foot", or the link name
   std::vector<Eigen::Vector3d> p_L;           ///< vertices of all its meshes in the link frame, m
-  std::vector<std::array<int, 3>> triangles;  ///< indices into p_L
+  std::vector<std::array<int, 3>> triangles;  ///< indices into p_L, grouped by cluster
   std::array<Eigen::Vector3d, 8> box_L;       ///< corners of the vertices' bounding box in L, m
+  /** Nearby triangles, so that a distance query skips a group by its box: triangles
+   *  [begin, end), their vertices (indices into p_L) and the corners of their bounding box. */
+  struct Cluster {
+    int begin = 0, end = 0;
+    std::vector<int> vertices;
+    std::array<Eigen::Vector3d, 8> box_L;
+  };
+  std::vector<Cluster> clusters;  ///< cover `triangles` in order
 };
 
 /** One leg of the robot as the planner uses it. */

@@ -49,6 +49,83 @@ double boxRectDistance(double x0, double x1, double z0, double z1, const Rect2& 
   return std::sqrt(dx * dx + dz * dz);  // not std::hypot: slow, and dx, dz are metres
 }
 
+std::array<Eigen::Vector3d, 8> corners(const Eigen::AlignedBox3d& box) {
+  std::array<Eigen::Vector3d, 8> c;
+  for (int k = 0; k < 8; ++k)
+    c[static_cast<std::size_t>(k)] = box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(k));
+  return c;
+}
+
+/** Splits m.triangles into clusters of at most kLeaf triangles: halves by the triangle centroids'
+ *  median along the longest axis of their box, recursively; reorders m.triangles to match. */
+void clusterTriangles(LegMesh& m) {
+  constexpr std::size_t kLeaf = 24;
+  std::vector<std::array<int, 3>> tris = m.triangles;
+  std::vector<Eigen::Vector3d> centroid(tris.size());
+  for (std::size_t i = 0; i < tris.size(); ++i)
+    centroid[i] =
+        (m.p_L[static_cast<std::size_t>(tris[i][0])] + m.p_L[static_cast<std::size_t>(tris[i][1])] +
+         m.p_L[static_cast<std::size_t>(tris[i][2])]) /
+        3.0;
+  std::vector<std::size_t> order(tris.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  m.triangles.clear();
+  m.clusters.clear();
+  std::vector<std::pair<std::size_t, std::size_t>> todo = {{0, order.size()}};
+  while (!todo.empty()) {
+    const auto [b, e] = todo.back();
+    todo.pop_back();
+    if (e - b > kLeaf) {
+      Eigen::AlignedBox3d box;
+      for (std::size_t i = b; i < e; ++i) box.extend(centroid[order[i]]);
+      Eigen::Index axis = 0;
+      box.sizes().maxCoeff(&axis);
+      const std::size_t mid = b + (e - b) / 2;
+      std::nth_element(order.begin() + static_cast<std::ptrdiff_t>(b),
+                       order.begin() + static_cast<std::ptrdiff_t>(mid),
+                       order.begin() + static_cast<std::ptrdiff_t>(e),
+                       [&](std::size_t x, std::size_t y) {
+                         return centroid[x][axis] < centroid[y][axis] ||
+                                (centroid[x][axis] == centroid[y][axis] && x < y);
+                       });
+      todo.push_back({mid, e});
+      todo.push_back({b, mid});
+      continue;
+    }
+    LegMesh::Cluster c;
+    c.begin = static_cast<int>(m.triangles.size());
+    Eigen::AlignedBox3d box;
+    for (std::size_t i = b; i < e; ++i) {
+      m.triangles.push_back(tris[order[i]]);
+      for (int v : tris[order[i]]) {
+        c.vertices.push_back(v);
+        box.extend(m.p_L[static_cast<std::size_t>(v)]);
+      }
+    }
+    std::sort(c.vertices.begin(), c.vertices.end());
+    c.vertices.erase(std::unique(c.vertices.begin(), c.vertices.end()), c.vertices.end());
+    c.end = static_cast<int>(m.triangles.size());
+    c.box_L = corners(box);
+    m.clusters.push_back(std::move(c));
+  }
+}
+
+/** The x-z bounding box of the posed points. */
+struct Box2 {
+  double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, z0 = x0, z1 = -x0;
+};
+Box2 projectedBox(const Eigen::Isometry3d& X, const std::array<Eigen::Vector3d, 8>& corners_L) {
+  Box2 b;
+  for (const Eigen::Vector3d& c : corners_L) {
+    const Eigen::Vector3d w = transformPoint(X, c);
+    b.x0 = std::min(b.x0, w.x());
+    b.x1 = std::max(b.x1, w.x());
+    b.z0 = std::min(b.z0, w.z());
+    b.z1 = std::max(b.z1, w.z());
+  }
+  return b;
+}
+
 }  // namespace
 
 std::vector<LegMesh> makeLegMeshes(const RobotModel& model, const LegData& leg) {
@@ -76,9 +153,8 @@ std::vector<LegMesh> makeLegMeshes(const RobotModel& model, const LegData& leg) 
         m.triangles.push_back({base + t[0], base + t[1], base + t[2]});
     }
     if (m.triangles.empty()) continue;
-    for (int k = 0; k < 8; ++k)
-      m.box_L[static_cast<std::size_t>(k)] =
-          box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(k));
+    m.box_L = corners(box);
+    clusterTriangles(m);
     out.push_back(std::move(m));
   }
   return out;
@@ -105,29 +181,28 @@ double legMeshRectDistance(const LegData& leg, const std::vector<Eigen::Isometry
     const LegMesh& m = leg.meshes[i];
     const Eigen::Isometry3d& X = X_WM[i];
     const double limit = std::min(best, cutoff);
-    double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, z0 = x0, z1 = -x0;
-    for (const Eigen::Vector3d& c : m.box_L) {
-      const Eigen::Vector3d w = transformPoint(X, c);
-      x0 = std::min(x0, w.x());
-      x1 = std::max(x1, w.x());
-      z0 = std::min(z0, w.z());
-      z1 = std::max(z1, w.z());
-    }
-    if (boxRectDistance(x0, x1, z0, z1, rect) >= limit) continue;
+    const Box2 mb = projectedBox(X, m.box_L);
+    if (boxRectDistance(mb.x0, mb.x1, mb.z0, mb.z1, rect) >= limit) continue;
     p.resize(m.p_L.size());
-    for (std::size_t k = 0; k < m.p_L.size(); ++k) {
-      const Eigen::Vector3d w = transformPoint(X, m.p_L[k]);
-      p[k] = Point2(w.x(), w.z());
-    }
     double d_mesh = std::numeric_limits<double>::infinity();
-    for (const auto& t : m.triangles) {
-      const Point2 &a = p[static_cast<std::size_t>(t[0])], &b = p[static_cast<std::size_t>(t[1])],
-                   &c = p[static_cast<std::size_t>(t[2])];
-      const double bound =
-          boxRectDistance(std::min({a.x(), b.x(), c.x()}), std::max({a.x(), b.x(), c.x()}),
-                          std::min({a.y(), b.y(), c.y()}), std::max({a.y(), b.y(), c.y()}), rect);
-      if (bound >= std::min(d_mesh, limit)) continue;
-      d_mesh = std::min(d_mesh, triangleRectDistance(a, b, c, rect));
+    for (const LegMesh::Cluster& c : m.clusters) {
+      const Box2 cb = projectedBox(X, c.box_L);
+      if (boxRectDistance(cb.x0, cb.x1, cb.z0, cb.z1, rect) >= std::min(d_mesh, limit)) continue;
+      for (int v : c.vertices) {
+        const Eigen::Vector3d w = transformPoint(X, m.p_L[static_cast<std::size_t>(v)]);
+        p[static_cast<std::size_t>(v)] = Point2(w.x(), w.z());
+      }
+      for (int k = c.begin; k < c.end; ++k) {
+        const auto& t = m.triangles[static_cast<std::size_t>(k)];
+        const Point2 &a = p[static_cast<std::size_t>(t[0])], &b = p[static_cast<std::size_t>(t[1])],
+                     &cc = p[static_cast<std::size_t>(t[2])];
+        const double bound = boxRectDistance(
+            std::min({a.x(), b.x(), cc.x()}), std::max({a.x(), b.x(), cc.x()}),
+            std::min({a.y(), b.y(), cc.y()}), std::max({a.y(), b.y(), cc.y()}), rect);
+        if (bound >= std::min(d_mesh, limit)) continue;
+        d_mesh = std::min(d_mesh, triangleRectDistance(a, b, cc, rect));
+        if (d_mesh == 0.0) break;
+      }
       if (d_mesh == 0.0) break;
     }
     if (d_mesh < best) {

@@ -14,6 +14,7 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -99,6 +100,51 @@ TEST(StepOverConservative, ProjectedMeshCheckBoundsThe3DDistanceAndAcceptedPlans
   EXPECT_TRUE(c.ok()) << c.failure_count << " failing samples, first "
                       << (c.failures.empty() ? "" : c.failures[0].part);
   EXPECT_GE(c.min_mesh_clearance, clearance - 1e-6);
+}
+
+TEST(StepOverConservative, ClusteredMeshDistanceEqualsTheOneClusterScan) {
+  // Differential: the same leg meshes with all triangles in one cluster (the plain scan of
+  // every triangle) give exactly the same distance and part, at random poses, rectangles and
+  // cutoffs; below the cutoff the value is exact, so the two must agree bit for bit.
+  const detail::RobotData robot = detail::makeRobotData(hrp2().model, hrp2().profile);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int exact = 0;
+  for (const detail::LegData* leg : {&robot.right, &robot.left}) {
+    detail::LegData flat = *leg;
+    for (detail::LegMesh& m : flat.meshes) {
+      ASSERT_GT(m.clusters.size(), 1u) << m.part << ": too few triangles to test the clusters";
+      detail::LegMesh::Cluster all;
+      all.begin = 0;
+      all.end = static_cast<int>(m.triangles.size());
+      for (int v = 0; v < static_cast<int>(m.p_L.size()); ++v) all.vertices.push_back(v);
+      all.box_L = m.box_L;
+      m.clusters = {all};
+    }
+    for (int trial = 0; trial < 300; ++trial) {
+      std::vector<Eigen::Isometry3d> X(leg->meshes.size());
+      for (Eigen::Isometry3d& x : X) {
+        x = Eigen::Isometry3d::Identity();
+        x.linear() = Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized().matrix();
+        x.translation() = Eigen::Vector3d(0.3 * u(rng), 0.3 * u(rng), 0.25 + 0.25 * u(rng));
+      }
+      const double x0 = 0.2 * u(rng), z1 = 0.05 + 0.1 * (1 + u(rng));
+      const Rect2 rect = detail::obstacleRect(x0, 0.02 + 0.05 * (1 + u(rng)), z1);
+      for (double cutoff : {std::numeric_limits<double>::infinity(), 0.01, 0.05}) {
+        std::string part_a, part_b;
+        const double a = detail::legMeshRectDistance(*leg, X, rect, cutoff, &part_a);
+        const double b = detail::legMeshRectDistance(flat, X, rect, cutoff, &part_b);
+        if (a < cutoff || b < cutoff) {
+          ++exact;
+          EXPECT_EQ(a, b) << "trial " << trial << ", cutoff " << cutoff;
+          EXPECT_EQ(part_a, part_b) << "trial " << trial;
+        } else {
+          EXPECT_GE(std::min(a, b), cutoff);  // both only say "at least the cutoff"
+        }
+      }
+    }
+  }
+  EXPECT_GT(exact, 200) << "enough trials came within the cutoffs";
 }
 
 TEST(StepOverConservative, OutlineOnlyPlanIsCaughtByTheMeshRecheck) {
