@@ -20,26 +20,24 @@ namespace clearstep::detail {
 
 namespace {
 
-/** The separating-axis gap min_a u.a - max_b u.b along the unit direction u: a lower bound of
- *  the hulls' distance for any u. */
-double axisGap(const std::vector<Eigen::Vector3d>& A, const std::vector<Eigen::Vector3d>& B,
-               const Eigen::Vector3d& u) {
+/** The separating-axis gap min_a u.a - max_b u.b along the unit world direction u of the two
+ *  bodies posed by X_A and X_B (a lower bound of the hulls' distance for any u), from their
+ *  link-frame vertices: u is turned into each link frame instead of posing every vertex. */
+double posedAxisGap(const std::vector<Eigen::Vector3d>& A_L, const Eigen::Isometry3d& X_A,
+                    const std::vector<Eigen::Vector3d>& B_L, const Eigen::Isometry3d& X_B,
+                    const Eigen::Vector3d& u) {
+  const Eigen::Vector3d ua = X_A.linear().transpose() * u, ub = X_B.linear().transpose() * u;
   double amin = std::numeric_limits<double>::infinity(), bmax = -amin;
-  for (const auto& a : A) amin = std::min(amin, u.dot(a));
-  for (const auto& b : B) bmax = std::max(bmax, u.dot(b));
-  return amin - bmax;
+  for (const auto& a : A_L) amin = std::min(amin, ua.dot(a));
+  for (const auto& b : B_L) bmax = std::max(bmax, ub.dot(b));
+  return (amin + u.dot(X_A.translation())) - (bmax + u.dot(X_B.translation()));
 }
 
 /** Separating-axis lower bound between the posed vertex sets, refined until it reaches `enough`
- *  or the gap to the upper bound is below `tolerance`. `u_io`: the direction that settled this
- *  pair at the previous, nearby pose (zero: none); tried first, and it receives the last
- *  direction. Any direction gives a valid bound. */
+ *  or the gap to the upper bound is below `tolerance`. `u_io` receives the last direction. Any
+ *  direction gives a valid bound. */
 double hullLowerBound(const std::vector<Eigen::Vector3d>& A, const std::vector<Eigen::Vector3d>& B,
                       double enough, double tolerance, Eigen::Vector3d& u_io) {
-  if (u_io.squaredNorm() > 0) {
-    const double gap = axisGap(A, B, u_io);
-    if (gap >= enough) return gap;
-  }
   // Gilbert's iteration from the centroids' difference (a point of the Minkowski difference's
   // hull, so |z| stays an upper bound of the distance).
   Eigen::Vector3d ca = Eigen::Vector3d::Zero(), cb = Eigen::Vector3d::Zero();
@@ -152,7 +150,13 @@ double selfClearance(const RobotModel& model, const SelfClearance& sc,
                            A.radius - B.radius;
     if (spheres >= enough) continue;  // a lower bound already large enough
     Eigen::Vector3d& z = warm ? (*warm)[k] : (cold = Eigen::Vector3d::Zero());
-    const double d = hullLowerBound(posedVertices(ia), posedVertices(ib), enough, 1e-4, z);
+    // The direction that settled this pair at the previous, nearby pose first: most pairs stay
+    // settled by it, and then no vertex is posed.
+    double d = -std::numeric_limits<double>::infinity();
+    if (z.squaredNorm() > 0)
+      d = posedAxisGap(A.p_L, X_WL[static_cast<std::size_t>(A.link)], B.p_L,
+                       X_WL[static_cast<std::size_t>(B.link)], z);
+    if (!(d >= enough)) d = hullLowerBound(posedVertices(ia), posedVertices(ib), enough, 1e-4, z);
     if (d < best) {
       best = d;
       if (pair)
