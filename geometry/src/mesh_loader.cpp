@@ -75,6 +75,22 @@ std::optional<std::string> attributeValue(const std::string& attrs, const std::s
   return std::nullopt;
 }
 
+/** Calls f(at, name_end, gt) for each start tag "<tag" in text whose name ends there (followed
+ *  by '>', '/' or white space: <param> is not a <p>); gt is the position of the next '>', or
+ *  npos. f returns where the search goes on (clamped to at least name_end). */
+template <class F>
+void forEachStartTag(const std::string& text, const std::string& tag, F f) {
+  const std::string open = "<" + tag;
+  for (std::size_t at = text.find(open); at != std::string::npos;) {
+    const std::size_t name_end = at + open.size();
+    std::size_t next = name_end;
+    if (name_end < text.size() && (text[name_end] == '>' || text[name_end] == '/' ||
+                                   std::isspace(static_cast<unsigned char>(text[name_end]))))
+      next = std::max(name_end, f(at, name_end, text.find('>', name_end)));
+    at = text.find(open, next);
+  }
+}
+
 /** assimp 5.2's COLLADA importer loops, allocating gigabytes, on a number list holding a
  *  non-numeric byte or more numbers than its `count` (found by fuzz_mesh: 2.4 GB and minutes
  *  for a 1 kB file), and reads through a null pointer on a <float_array> without `count`
@@ -86,35 +102,23 @@ void checkColladaNumberLists(const std::string& path, std::uintmax_t bytes) {
   std::string text(static_cast<std::size_t>(bytes), '\0');
   in.read(text.data(), static_cast<std::streamsize>(text.size()));
   text.resize(static_cast<std::size_t>(in.gcount()));
-  for (const char* tag : {"float_array", "int_array", "bool_array", "Name_array", "IDREF_array"}) {
-    const std::string open = std::string("<") + tag;
-    for (std::size_t at = text.find(open); at != std::string::npos;
-         at = text.find(open, at + open.size())) {
-      const std::size_t name_end = at + open.size();
-      if (name_end >= text.size() || (text[name_end] != '>' && text[name_end] != '/' &&
-                                      !std::isspace(static_cast<unsigned char>(text[name_end]))))
-        continue;  // another element whose name starts the same
-      const std::size_t gt = text.find('>', name_end);
+  for (const std::string tag :
+       {"float_array", "int_array", "bool_array", "Name_array", "IDREF_array"})
+    forEachStartTag(text, tag, [&](std::size_t at, std::size_t name_end, std::size_t gt) {
       const std::string attrs =
           text.substr(name_end, (gt == std::string::npos ? text.size() : gt) - name_end);
       if (!attributeValue(attrs, "count"))
-        fail(path, "COLLADA <" + std::string(tag) + "> at byte " + std::to_string(at) +
+        fail(path, "COLLADA <" + tag + "> at byte " + std::to_string(at) +
                        " has no count attribute (the COLLADA schema requires one)");
-    }
-  }
-  for (const char* tag : {"float_array", "int_array", "p", "vcount", "v"}) {
-    const std::string open = std::string("<") + tag, close = std::string("</") + tag + ">";
-    for (std::size_t at = text.find(open); at != std::string::npos;
-         at = text.find(open, at + open.size())) {
-      const std::size_t name_end = at + open.size();
-      if (name_end >= text.size() ||
-          (text[name_end] != '>' && !std::isspace(static_cast<unsigned char>(text[name_end]))))
-        continue;  // another element, e.g. <param> for <p>
-      const std::size_t gt = text.find('>', name_end);
-      if (gt == std::string::npos) break;
-      if (text[gt - 1] == '/') continue;  // empty element
+      return name_end;
+    });
+  for (const std::string tag : {"float_array", "int_array", "p", "vcount", "v"}) {
+    const std::string close = "</" + tag + ">";
+    forEachStartTag(text, tag, [&](std::size_t, std::size_t name_end, std::size_t gt) {
+      if (gt == std::string::npos) return text.size();
+      if (text[gt - 1] == '/') return gt;  // empty element
       const std::size_t end = text.find(close, gt);
-      if (end == std::string::npos) fail(path, "COLLADA <" + std::string(tag) + "> is not closed");
+      if (end == std::string::npos) fail(path, "COLLADA <" + tag + "> is not closed");
       std::size_t numbers = 0;
       bool in_number = false;
       for (std::size_t i = gt + 1; i < end; ++i) {
@@ -124,24 +128,23 @@ void checkColladaNumberLists(const std::string& path, std::uintmax_t bytes) {
           continue;
         }
         if (!(std::isdigit(c) || c == '.' || c == '-' || c == '+' || c == 'e' || c == 'E'))
-          fail(path, "COLLADA <" + std::string(tag) +
-                         "> holds a character that is not part of a number (byte " +
+          fail(path, "COLLADA <" + tag + "> holds a character that is not part of a number (byte " +
                          std::to_string(i) + ")");
         if (!in_number) ++numbers;
         in_number = true;
       }
       const std::optional<std::string> count =
           attributeValue(text.substr(name_end, gt - name_end), "count");
-      if (count && (std::string(tag) == "float_array" || std::string(tag) == "int_array")) {
+      if (count && (tag == "float_array" || tag == "int_array")) {
         const std::string& digits = *count;
         if (digits.empty() || digits.size() > 18 ||
             digits.find_first_not_of("0123456789") != std::string::npos ||
             std::stoull(digits) != numbers)
-          fail(path, "COLLADA <" + std::string(tag) + " count=\"" + digits + "\"> holds " +
+          fail(path, "COLLADA <" + tag + " count=\"" + digits + "\"> holds " +
                          std::to_string(numbers) + " numbers");
       }
-      at = end;
-    }
+      return end;
+    });
   }
 }
 
