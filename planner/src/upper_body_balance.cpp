@@ -66,8 +66,6 @@ UpperBodyBalancer::UpperBodyBalancer(const RobotModel& model,
     throw std::invalid_argument("UpperBodyBalancer(): model '" + model.name() +
                                 "' has zero total mass");
   p_Cm_.resize(model.links().size());
-  R_WL_.resize(model.links().size());
-  p_WL_.resize(model.links().size());
 }
 
 void UpperBodyBalancer::computePoses(const Eigen::Isometry3d& X_WB, const Eigen::VectorXd& q) {
@@ -75,24 +73,9 @@ void UpperBodyBalancer::computePoses(const Eigen::Isometry3d& X_WB, const Eigen:
     throw std::invalid_argument("UpperBodyBalancer: q has " + std::to_string(q.size()) +
                                 " entries (model '" + model_->name() + "' has " +
                                 std::to_string(model_->nq()) + ") or a non-finite entry");
-  const std::size_t root = static_cast<std::size_t>(model_->rootLink());
-  R_WL_[root] = X_WB.linear();
-  p_WL_[root] = X_WB.translation();
-  // Joints are in topological order (robot_model.h): parents are placed before children.
-  for (const Joint& j : model_->joints()) {
-    const std::size_t P = static_cast<std::size_t>(j.parent_link);
-    const std::size_t C = static_cast<std::size_t>(j.child_link);
-    p_WL_[C] = p_WL_[P] + R_WL_[P] * j.X_PJ.translation();
-    const Eigen::Matrix3d R_WJ = R_WL_[P] * j.X_PJ.linear();
-    if (j.type == JointType::Revolute || j.type == JointType::Continuous) {
-      R_WL_[C] = R_WJ * Eigen::AngleAxisd(q[j.q_index], j.axis_J).toRotationMatrix();
-    } else {
-      R_WL_[C] = R_WJ;
-      if (j.type == JointType::Prismatic) p_WL_[C] += R_WJ * (j.axis_J * q[j.q_index]);
-    }
-  }
+  forwardKinematics(*model_, X_WB, q, X_WL_);
   for (std::size_t l = 0; l < p_Cm_.size(); ++l)
-    p_Cm_[l] = p_WL_[l] + R_WL_[l] * model_->links()[l].inertial.p_LCm;
+    p_Cm_[l] = transformPoint(X_WL_[l], model_->links()[l].inertial.p_LCm);
 }
 
 Eigen::Vector3d UpperBodyBalancer::centerOfMass(const Eigen::Isometry3d& X_WB,
@@ -110,11 +93,11 @@ Eigen::MatrixXd UpperBodyBalancer::comJacobian(const Eigen::Isometry3d& X_WB,
   for (std::size_t i = 0; i < joint_.size(); ++i) {
     const Joint& j = model_->joints()[static_cast<std::size_t>(joint_[i])];
     const std::size_t c = static_cast<std::size_t>(j.child_link);
-    const Eigen::Vector3d axis = R_WL_[c] * j.axis_J;
+    const Eigen::Vector3d axis = X_WL_[c].linear() * j.axis_J;
     Eigen::Vector3d moment = Eigen::Vector3d::Zero();
     for (int l : subtree_[i]) {
       const std::size_t li = static_cast<std::size_t>(l);
-      moment += model_->links()[li].inertial.mass * (p_Cm_[li] - p_WL_[c]);
+      moment += model_->links()[li].inertial.mass * (p_Cm_[li] - X_WL_[c].translation());
     }
     J.col(static_cast<Eigen::Index>(i)) = axis.cross(moment) / total_mass_;
   }

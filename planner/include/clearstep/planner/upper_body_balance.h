@@ -107,9 +107,8 @@ class UpperBodyBalancer {
   std::vector<std::vector<int>> subtree_;      ///< links moved by each joint
   std::vector<double> lower_, upper_, speed_;  ///< rad, rad, rad/s (0: none)
   double total_mass_ = 0;
-  std::vector<Eigen::Matrix3d> R_WL_;  ///< buffer: link rotations in W
-  std::vector<Eigen::Vector3d> p_WL_;  ///< buffer: link origins in W, m
-  std::vector<Eigen::Vector3d> p_Cm_;  ///< buffer: link CoMs in W, m
+  std::vector<Eigen::Isometry3d> X_WL_;  ///< buffer: link poses in W
+  std::vector<Eigen::Vector3d> p_Cm_;    ///< buffer: link CoMs in W, m
 };
 
 }  // namespace clearstep
