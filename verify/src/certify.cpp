@@ -328,30 +328,12 @@ std::vector<Violation> mergeStretches(std::vector<Violation> instants, double ga
  *  only the (at most two) pieces cut by the interval's ends are solved again. */
 class RangeExtrema {
  public:
-  explicit RangeExtrema(const PiecewisePolynomial& f) : f_(&f) {
-    const std::vector<double>& k = f.knots();
-    whole_.reserve(f.numPieces());
-    for (std::size_t i = 0; i < f.numPieces(); ++i)
-      whole_.push_back(f.pieces()[i].extrema(0.0, k[i + 1] - k[i]));
-  }
+  explicit RangeExtrema(const PiecewisePolynomial& f) : f_(&f), whole_(f.pieceExtrema()) {}
 
   /** (min, max) over [ta, tb] ∩ [start, end]. */
   std::pair<double, double> operator()(double ta, double tb) const {
-    const std::vector<double>& k = f_->knots();
-    const double lo = std::clamp(ta, k.front(), k.back());
-    const double hi = std::clamp(tb, k.front(), k.back());
-    double mn = kInf, mx = -kInf;
-    const std::size_t i0 =
-        static_cast<std::size_t>(std::lower_bound(k.begin() + 1, k.end(), lo) - (k.begin() + 1));
-    for (std::size_t i = i0; i < whole_.size() && k[i] <= hi; ++i) {
-      const double a = std::max(lo, k[i]), b = std::min(hi, k[i + 1]);
-      if (a > b) continue;
-      const Extrema e =
-          (a == k[i] && b == k[i + 1]) ? whole_[i] : f_->pieces()[i].extrema(a - k[i], b - k[i]);
-      mn = std::min(mn, e.min);
-      mx = std::max(mx, e.max);
-    }
-    return {mn, mx};
+    const Extrema e = f_->extrema(ta, tb, whole_);
+    return {e.min, e.max};
   }
 
  private:
