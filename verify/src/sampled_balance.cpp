@@ -36,7 +36,7 @@ double segmentDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
  *  accumulated down the tree: ω_C = ω_P + R_WC a_J q̇ for revolute and continuous joints). */
 void posesAndSpins(PoseEvaluator& pe, const RobotModel& model, double t,
                    std::vector<Eigen::Isometry3d>& X_WL, std::vector<Eigen::Vector3d>& w_WL) {
-  X_WL = pe.at(t, true);
+  pe.at(t, true, X_WL);
   const PlanState& s = pe.state();
   const Eigen::VectorXd& qdot = pe.qdot();
   w_WL.assign(model.links().size(), Eigen::Vector3d::Zero());
@@ -177,6 +177,14 @@ std::vector<Eigen::Vector2d> soleCorners(const RobotModel& model, const RobotPro
                                          const std::vector<Eigen::Isometry3d>& X_WL,
                                          Support support) {
   std::vector<Eigen::Vector2d> out;
+  soleCorners(model, profile, X_WL, support, out);
+  return out;
+}
+
+void soleCorners(const RobotModel& model, const RobotProfile& profile,
+                 const std::vector<Eigen::Isometry3d>& X_WL, Support support,
+                 std::vector<Eigen::Vector2d>& out) {
+  out.clear();
   auto add = [&](const LegProfile& leg) {
     const Eigen::Isometry3d X_WS =
         X_WL.at(static_cast<std::size_t>(model.linkIndex(leg.foot_link))) * leg.X_FS;
@@ -191,16 +199,24 @@ std::vector<Eigen::Vector2d> soleCorners(const RobotModel& model, const RobotPro
   };
   if (support != Support::Left) add(profile.right_leg);
   if (support != Support::Right) add(profile.left_leg);
-  return out;
 }
 
 std::vector<Eigen::Vector2d> convexHull2d(std::vector<Eigen::Vector2d> points) {
+  std::vector<Eigen::Vector2d> hull;
+  convexHull2d(points, hull);
+  return hull;
+}
+
+void convexHull2d(std::vector<Eigen::Vector2d>& points, std::vector<Eigen::Vector2d>& hull) {
   std::sort(points.begin(), points.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
     return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
   });
   points.erase(std::unique(points.begin(), points.end()), points.end());
-  if (points.size() < 3) return points;
-  std::vector<Eigen::Vector2d> hull(2 * points.size());
+  if (points.size() < 3) {
+    hull.assign(points.begin(), points.end());
+    return;
+  }
+  hull.resize(2 * points.size());  // every entry read below is written first
   std::size_t k = 0;
   for (std::size_t i = 0; i < points.size(); ++i) {  // lower chain
     while (k >= 2 && cross2(hull[k - 1] - hull[k - 2], points[i] - hull[k - 2]) <= 0) --k;
@@ -211,7 +227,6 @@ std::vector<Eigen::Vector2d> convexHull2d(std::vector<Eigen::Vector2d> points) {
     hull[k++] = points[i];
   }
   hull.resize(k - 1);  // the last point repeats the first
-  return hull;
 }
 
 double polygonMargin(const Eigen::Vector2d& p, const std::vector<Eigen::Vector2d>& polygon) {
@@ -250,7 +265,8 @@ void checkBalance(const Plan& plan, const RobotModel& model, const RobotProfile&
   std::vector<Support> support;
   out.reserve(samples.size());
   support.reserve(samples.size());
-  std::vector<Eigen::Isometry3d> X_WL;
+  std::vector<Eigen::Isometry3d> X_WL;  // the poses at a sample balanceImpl() evaluates
+  std::vector<Eigen::Vector2d> corners, hull;
   // When a sample's neighbours lie h before and after it (to 1e-9 h: the sample times are
   // t0 + k * period, rounded), their instants are its stencil, with the three-point formulas
   // for the spacings as they are: each instant is evaluated once, not three times. The others
@@ -268,6 +284,7 @@ void checkBalance(const Plan& plan, const RobotModel& model, const RobotProfile&
     const bool stencil =
         k > 0 && k + 1 < samples.size() && spaced(samples[k - 1], t) && spaced(t, samples[k + 1]);
     BalanceState b;
+    const std::vector<Eigen::Isometry3d>* X_WL_t = &X_WL;  // the link poses at t
     if (stencil) {
       if (rolling) {  // the previous sample's centre and right instants are this one's left, centre
         std::swap(prev, cur);
@@ -279,13 +296,14 @@ void checkBalance(const Plan& plan, const RobotModel& model, const RobotProfile&
       evaluate(pe, model, samples[k + 1], next);
       rolling = true;
       b = zmpFromStencil(model, cur.p_com, prev, cur, next, t - samples[k - 1], samples[k + 1] - t);
-      X_WL = cur.X_WL;
+      X_WL_t = &cur.X_WL;
     } else {
       b = balanceImpl(plan, model, pe, t, h, X_WL);
       rolling = false;
     }
     const Support sup = plan.support()[plan.supportIndexAt(t)].support;
-    const std::vector<Eigen::Vector2d> hull = convexHull2d(soleCorners(model, profile, X_WL, sup));
+    soleCorners(model, profile, *X_WL_t, sup, corners);
+    convexHull2d(corners, hull);
     BalanceSample s;
     s.t = t;
     s.com_xy = b.p_WCm.head<2>();

@@ -88,6 +88,11 @@ PoseEvaluator::PoseEvaluator(const Plan& plan, const RobotModel& model, const Pl
 }
 
 const std::vector<Eigen::Isometry3d>& PoseEvaluator::at(double t, bool velocities) {
+  at(t, velocities, X_WL_);
+  return X_WL_;
+}
+
+void PoseEvaluator::at(double t, bool velocities, std::vector<Eigen::Isometry3d>& X_WL) {
   plan_.state(t, s_);
   requireStateSize("PoseEvaluator::at", map_, s_, s_.q, model_.nq());
   scatter(map_, s_.q, model_.nq(), q_);
@@ -96,10 +101,9 @@ const std::vector<Eigen::Isometry3d>& PoseEvaluator::at(double t, bool velocitie
     scatter(map_, s_.qdot, model_.nq(), qdot_);
   }
   if (all_links_)
-    forwardKinematics(model_, s_.X_WB, q_, X_WL_);
+    forwardKinematics(model_, s_.X_WB, q_, X_WL);
   else
-    forwardKinematics(model_, s_.X_WB, q_, X_WL_, joints_);
-  return X_WL_;
+    forwardKinematics(model_, s_.X_WB, q_, X_WL, joints_);
 }
 
 std::vector<double> sampleTimes(const Plan& plan, double sample_period_s) {

@@ -63,6 +63,10 @@ class PoseEvaluator {
    *  `velocities` is set. */
   const std::vector<Eigen::Isometry3d>& at(double t, bool velocities = false);
 
+  /** Same, writing the poses into `X_WL` (resized; its storage is reused) instead of poses():
+   *  for callers that keep the poses of several instants. */
+  void at(double t, bool velocities, std::vector<Eigen::Isometry3d>& X_WL);
+
   const PlanState& state() const { return s_; }
   const Eigen::VectorXd& q() const { return q_; }
   const Eigen::VectorXd& qdot() const { return qdot_; }
@@ -112,9 +116,18 @@ std::vector<Eigen::Vector2d> soleCorners(const RobotModel& model, const RobotPro
                                          const std::vector<Eigen::Isometry3d>& X_WL,
                                          Support support);
 
+/** Same, writing into `out` (cleared; its storage is reused). */
+void soleCorners(const RobotModel& model, const RobotProfile& profile,
+                 const std::vector<Eigen::Isometry3d>& X_WL, Support support,
+                 std::vector<Eigen::Vector2d>& out);
+
 /** Convex hull of 2D points, counter-clockwise, without repeated or collinear vertices
  *  (Andrew's monotone chain). 0, 1 or 2 vertices for degenerate input. */
 std::vector<Eigen::Vector2d> convexHull2d(std::vector<Eigen::Vector2d> points);
+
+/** Same, writing into `hull` (its storage is reused); `points` is sorted and deduplicated in
+ *  place. */
+void convexHull2d(std::vector<Eigen::Vector2d>& points, std::vector<Eigen::Vector2d>& hull);
 
 /** Signed distance from p to the boundary of a convex CCW polygon (as convexHull2d gives),
  *  m: > 0 inside, 0 on the boundary, < 0 outside (minus the distance to the polygon). A hull
