@@ -11,7 +11,9 @@
 // BM_PlanStateAtSamples and BM_ForwardKinematicsAtSamples time the two primitives every sampled
 // check evaluates at each 1 ms sample (Plan::state(), whole-body forwardKinematics()).
 // BM_VerifyStages runs the stages of verify() one by one and reports their times and the
-// certification's per-stage counts as counters (one iteration per repetition). The link
+// certification's per-stage counts as counters (one iteration per repetition); shared_ms is
+// balance, stance and sagittal in the one pass over the samples that verify() makes of them
+// (balance_ms + stance_ms + sagittal_ms is what three passes of their own cost). The link
 // geometry (BVHs, hulls) is cached per process after the first verify() of a model: every
 // iteration of (a) after the first gets it from the cache; model_cold_ms is what building it
 // costs without the cache (the first verify() of a model in a process pays it once).
@@ -335,6 +337,20 @@ void BM_VerifyStages(benchmark::State& state) {
       detail::crossValidateSagittal(F.plan, model, profile, F.scene, F.map, F.options, prox,
                                     report);
     });
+    // Balance, stance and sagittal as verify() runs them: one pass over the samples.
+    const double t_shared = seconds([&] {
+      VerificationReport r;
+      const auto stance =
+          detail::makeStanceCheck(F.plan, model, profile, F.map, F.options, F.samples);
+      const auto sagittal =
+          detail::makeSagittalCheck(model, profile, F.scene, F.options,
+                                    detail::obstacleProximity(F.cm, F.options, &F.pairs, &cert));
+      detail::checkBalance(F.plan, model, profile, F.map, F.options, r,
+                           {stance.get(), sagittal.get()});
+      stance->finish(r);
+      sagittal->finish(r);
+      benchmark::DoNotOptimize(r);
+    });
     const detail::CertifyStats& s = cert.stats;
     auto ms = [](double v) { return 1e3 * v; };
     state.counters["model_ms"] = ms(t_model);
@@ -345,6 +361,7 @@ void BM_VerifyStages(benchmark::State& state) {
     state.counters["stance_ms"] = ms(t_stance);
     state.counters["kinematics_ms"] = ms(t_kin);
     state.counters["sagittal_ms"] = ms(t_sag);
+    state.counters["shared_ms"] = ms(t_shared);
     state.counters["c_fk_ms"] = ms(s.fk_s);
     state.counters["c_motion_ms"] = ms(s.motion_s);
     state.counters["c_hull_ms"] = ms(s.hull_s);

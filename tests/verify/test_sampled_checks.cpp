@@ -14,8 +14,10 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <memory>
 #include <random>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -967,6 +969,87 @@ TEST(SampledSagittal, RobotSlidingThroughABoxMatchesTheClosedForm) {
   EXPECT_NEAR(static_cast<double>(total_2d_unsafe), 2 * (t_out - t_in) / 0.001, 2.0);
   EXPECT_GT(part(r, "right foot").both_unsafe, 0u);
   EXPECT_GT(part(r, "right thigh").safe2d_unsafe3d, 0u);
+}
+
+// ---------------------------------------------------------------------------------------------
+// One pass over the samples for balance, stance and sagittal (as verify() runs them)
+
+/** Everything the three checks put in a report, as text: equal texts, equal reports. */
+std::string sampledText(const VerificationReport& r) {
+  std::ostringstream s;
+  s.precision(17);
+  s << r.samples << " " << r.min_com_margin << " " << r.min_zmp_margin << "\n";
+  for (const std::string& line : r.sampled) s << line << "\n";
+  for (const Violation& v : r.violations)
+    s << toString(v.kind) << " " << v.a << " " << v.b << " " << v.t << " " << v.amount << " "
+      << v.p_WA.transpose() << " " << v.detail << "\n";
+  for (const BalanceSample& b : r.balance)
+    s << b.t << " " << b.com_xy.transpose() << " " << b.zmp_xy.transpose() << " " << b.com_margin
+      << " " << b.zmp_margin << "\n";
+  for (const SagittalConfusion& c : r.sagittal) {
+    s << c.part << " " << c.both_safe << " " << c.both_unsafe << " " << c.safe2d_unsafe3d << " "
+      << c.unsafe2d_safe3d;
+    for (double t : c.miss_times) s << " " << t;
+    s << "\n";
+  }
+  return s.str();
+}
+
+TEST(SampledSharedPass, GivesWhatEachCheckGivesInAPassOfItsOwn) {
+  const TestRobot robot = makeTestBiped();
+  // Sliding, rising and rolling in left support, then standing in double support: stance
+  // violations in both intervals, a moving CoM; a box within the margin of the feet, and an
+  // oracle that calls some samples unsafe in 3D.
+  const Plan plan = rigidMotionPlan(
+      robot,
+      [](double u) {
+        Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+        X.linear() = Eigen::AngleAxisd(3e-3 * u, Eigen::Vector3d::UnitX()).toRotationMatrix();
+        X.translation() = Eigen::Vector3d(0.002 * u, 0.0, 0.0005 * u);
+        return X;
+      },
+      {{0, 0.7, Support::Left, "move"}, {0.7, 2, Support::Double, "stand"}});
+  const PlanModelMap map = detail::mapPlanToModel(plan, robot.model);
+  Scene scene;
+  scene.obstacles.push_back(box(standingAnkleX() + 0.1356 + 0.005, 0.05, 0.02));
+  const detail::ObstacleProximity oracle = [](double t, int link,
+                                              const std::vector<Eigen::Isometry3d>& X_WL) {
+    return X_WL.at(static_cast<std::size_t>(link)).translation().z() > 0.3 || t < 0.25;
+  };
+  // 1 ms (the samples are each other's balance stencils) and 2.3 ms (balance evaluates its
+  // own stencil around each sample).
+  for (const double period : {0.001, 0.0023}) {
+    VerifyOptions options;
+    options.sample_period_s = period;
+    options.balance_margin_m = 0.06;
+    VerificationReport separate;
+    detail::checkBalance(plan, robot.model, robot.profile, map, options, separate);
+    detail::checkStance(plan, robot.model, robot.profile, map, options, separate);
+    detail::crossValidateSagittal(plan, robot.model, robot.profile, scene, map, options, oracle,
+                                  separate);
+    ASSERT_FALSE(ofKind(separate, CheckKind::Stance).empty()) << details(separate);
+    ASSERT_FALSE(ofKind(separate, CheckKind::Balance).empty()) << details(separate);
+
+    const std::vector<double> samples = detail::sampleTimes(plan, period);
+    for (const bool balance_drives : {true, false}) {
+      const std::unique_ptr<detail::SampleConsumer> stance =
+          detail::makeStanceCheck(plan, robot.model, robot.profile, map, options, samples);
+      const std::unique_ptr<detail::SampleConsumer> sagittal =
+          detail::makeSagittalCheck(robot.model, robot.profile, scene, options, oracle);
+      VerificationReport shared;
+      if (balance_drives) {
+        detail::checkBalance(plan, robot.model, robot.profile, map, options, shared,
+                             {stance.get(), sagittal.get()});
+      } else {  // balance switched off: the others' links only are posed
+        detail::feedSamples(plan, robot.model, map, samples, {stance.get(), sagittal.get()});
+        detail::checkBalance(plan, robot.model, robot.profile, map, options, shared);
+      }
+      stance->finish(shared);
+      sagittal->finish(shared);
+      EXPECT_EQ(sampledText(shared), sampledText(separate))
+          << "period " << period << (balance_drives ? ", balance drives" : ", fed");
+    }
+  }
 }
 
 // ---------------------------------------------------------------------------------------------

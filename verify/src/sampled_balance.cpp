@@ -258,6 +258,12 @@ BalanceState balanceAt(const Plan& plan, const RobotModel& model, const PlanMode
 void checkBalance(const Plan& plan, const RobotModel& model, const RobotProfile& profile,
                   const PlanModelMap& map, const VerifyOptions& options,
                   VerificationReport& report) {
+  checkBalance(plan, model, profile, map, options, report, {});
+}
+
+void checkBalance(const Plan& plan, const RobotModel& model, const RobotProfile& profile,
+                  const PlanModelMap& map, const VerifyOptions& options, VerificationReport& report,
+                  const std::vector<SampleConsumer*>& consumers) {
   const std::vector<double> samples = sampleTimes(plan, options.sample_period_s);
   const double h = std::min(1e-3, options.sample_period_s);
   report.samples = samples.size();
@@ -301,6 +307,7 @@ void checkBalance(const Plan& plan, const RobotModel& model, const RobotProfile&
       b = balanceImpl(plan, model, pe, t, h, X_WL);
       rolling = false;
     }
+    for (SampleConsumer* c : consumers) c->sample(t, *X_WL_t);
     const Support sup = plan.support()[plan.supportIndexAt(t)].support;
     soleCorners(model, profile, *X_WL_t, sup, corners);
     convexHull2d(corners, hull);

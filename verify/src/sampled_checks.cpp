@@ -106,6 +106,21 @@ void PoseEvaluator::at(double t, bool velocities, std::vector<Eigen::Isometry3d>
     forwardKinematics(model_, s_.X_WB, q_, X_WL, joints_);
 }
 
+void feedSamples(const Plan& plan, const RobotModel& model, const PlanModelMap& map,
+                 const std::vector<double>& samples,
+                 const std::vector<SampleConsumer*>& consumers) {
+  if (consumers.empty()) return;
+  std::vector<int> links;
+  for (const SampleConsumer* c : consumers)
+    links.insert(links.end(), c->links().begin(), c->links().end());
+  if (links.empty()) links.push_back(model.rootLink());  // PoseEvaluator: empty means all links
+  PoseEvaluator pe(plan, model, map, links);
+  for (double t : samples) {
+    const std::vector<Eigen::Isometry3d>& X_WL = pe.at(t);
+    for (SampleConsumer* c : consumers) c->sample(t, X_WL);
+  }
+}
+
 std::vector<double> sampleTimes(const Plan& plan, double sample_period_s) {
   if (!std::isfinite(sample_period_s) || !(sample_period_s > 0))
     throw std::invalid_argument("sampleTimes(): sample period " + num(sample_period_s) +

@@ -7,7 +7,9 @@
 // sampled_balance.cpp, sampled_stance.cpp (stance and kinematics) and sampled_sagittal.cpp.
 // None of these functions looks at the VerifyOptions::check_* switches except check_zmp: the
 // caller decides which checks run. Each sampling check sets report.samples to the number of
-// sample times and appends one line to report.sampled saying what it checked.
+// sample times and appends one line to report.sampled saying what it checked. Balance, stance
+// and the sagittal check look at the same sample times: verify() runs them in one pass (see
+// SampleConsumer).
 #include <clearstep/geometry/profile.h>
 #include <clearstep/geometry/robot_model.h>
 #include <clearstep/planner/plan.h>
@@ -19,6 +21,7 @@
 #include <Eigen/Geometry>
 
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -82,6 +85,26 @@ class PoseEvaluator {
   bool all_links_ = true;
   std::vector<int> joints_;  ///< jointsPosing() of the links asked for
 };
+
+/** A check that looks at the link poses at every sample time, fed by one shared pass over the
+ *  samples (plan evaluation and FK once per sample for all such checks): by checkBalance(),
+ *  which poses every link, or by feedSamples(). */
+class SampleConsumer {
+ public:
+  virtual ~SampleConsumer() = default;
+  /** The links whose poses sample() reads. */
+  virtual const std::vector<int>& links() const = 0;
+  /** Called once per sample time t, in time order; X_WL holds the poses of (at least) links()
+   *  at t, forwardKinematics() of the plan's state, valid during the call only. */
+  virtual void sample(double t, const std::vector<Eigen::Isometry3d>& X_WL) = 0;
+  /** After the last sample: appends the check's results to the report. */
+  virtual void finish(VerificationReport& report) = 0;
+};
+
+/** Poses the links the consumers ask for (subset FK) at every sample time and hands them to
+ *  each consumer, in the order given. Nothing is evaluated when there is no consumer. */
+void feedSamples(const Plan& plan, const RobotModel& model, const PlanModelMap& map,
+                 const std::vector<double>& samples, const std::vector<SampleConsumer*>& consumers);
 
 /** The sample times: start, start + k sample_period_s (k = 1, 2, ...) strictly before the end,
  *  and the end (a multiple closer than 1e-9 period to the end is replaced by the end).
@@ -164,6 +187,12 @@ void checkBalance(const Plan& plan, const RobotModel& model, const RobotProfile&
                   const PlanModelMap& map, const VerifyOptions& options,
                   VerificationReport& report);
 
+/** Same, handing every sample's link poses (all links) to each of `consumers` as it goes, so
+ *  that they need no pass of their own. */
+void checkBalance(const Plan& plan, const RobotModel& model, const RobotProfile& profile,
+                  const PlanModelMap& map, const VerifyOptions& options, VerificationReport& report,
+                  const std::vector<SampleConsumer*>& consumers);
+
 /** Every stance sole stays flat on the floor (height |z| of the sole frame origin, tilt = angle
  *  between the sole z axis and world z) and does not slide (x–y drift of the sole origin and of
  *  its rectangle's four corners from their positions at the start of its stance interval, so a
@@ -172,6 +201,16 @@ void checkBalance(const Plan& plan, const RobotModel& model, const RobotProfile&
  *  per interval, foot, quantity and contiguous stretch; `amount` = worst value − tolerance. */
 void checkStance(const Plan& plan, const RobotModel& model, const RobotProfile& profile,
                  const PlanModelMap& map, const VerifyOptions& options, VerificationReport& report);
+
+/** checkStance() as a SampleConsumer: make it (the feet are posed at each support interval's
+ *  start here), feed it `samples` (the sample times of options.sample_period_s), then finish()
+ *  (the interval ends; appends what checkStance() appends). The plan, model, profile and map
+ *  are referenced until finish(). @throws std::invalid_argument when a foot link is unknown. */
+std::unique_ptr<SampleConsumer> makeStanceCheck(const Plan& plan, const RobotModel& model,
+                                                const RobotProfile& profile,
+                                                const PlanModelMap& map,
+                                                const VerifyOptions& options,
+                                                const std::vector<double>& samples);
 
 /** FK of the plan's joints reproduces plan.targets within the kinematic tolerances. One
  *  Violation (kind Kinematics, `a` the link) per track, quantity (position, orientation) and
@@ -205,5 +244,15 @@ void crossValidateSagittal(const Plan& plan, const RobotModel& model, const Robo
                            const Scene& scene, const PlanModelMap& map,
                            const VerifyOptions& options, const ObstacleProximity& proximity3d,
                            VerificationReport& report);
+
+/** crossValidateSagittal() as a SampleConsumer: make it (throws as crossValidateSagittal()
+ *  does for a bad profile or a missing oracle), feed it the sample times of
+ *  options.sample_period_s, then finish() (appends what crossValidateSagittal() appends; the
+ *  sample count is that of the sample() calls). The model and profile are referenced until
+ *  finish(). */
+std::unique_ptr<SampleConsumer> makeSagittalCheck(const RobotModel& model,
+                                                  const RobotProfile& profile, const Scene& scene,
+                                                  const VerifyOptions& options,
+                                                  ObstacleProximity proximity3d);
 
 }  // namespace clearstep::detail

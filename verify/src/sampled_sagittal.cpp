@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 namespace clearstep::detail {
 
@@ -51,55 +52,55 @@ Rect2 sagittalRect(const SceneBox& box, double margin) {
   return r;
 }
 
-void crossValidateSagittal(const Plan& plan, const RobotModel& model, const RobotProfile& profile,
-                           const Scene& scene, const PlanModelMap& map,
-                           const VerifyOptions& options, const ObstacleProximity& proximity3d,
-                           VerificationReport& report) {
-  if (!proximity3d)
-    throw std::invalid_argument("crossValidateSagittal(): no 3D proximity oracle given");
-  std::vector<Rect2> rects;
-  for (const SceneBox& box : scene.obstacles)
-    rects.push_back(sagittalRect(box, options.obstacle_margin_m));
+namespace {
 
-  std::vector<Part> parts;
-  for (const LegProfile* leg : {&profile.right_leg, &profile.left_leg}) {
-    parts.push_back({leg->name + " thigh", model.linkIndex(leg->thigh_link),
-                     model.linkIndex(leg->thigh_link), &profile.outline.thigh});
-    parts.push_back({leg->name + " shank", model.linkIndex(leg->shank_link),
-                     model.linkIndex(leg->shank_link), &profile.outline.shank});
-    parts.push_back({leg->name + " foot", ankleLink(model, *leg), model.linkIndex(leg->foot_link),
-                     &profile.outline.foot});
+/** crossValidateSagittal() fed by a shared pass over the samples (see makeSagittalCheck()). */
+class SagittalCheck final : public SampleConsumer {
+ public:
+  SagittalCheck(const RobotModel& model, const RobotProfile& profile, const Scene& scene,
+                const VerifyOptions& options, ObstacleProximity proximity3d)
+      : proximity3d_(std::move(proximity3d)) {
+    if (!proximity3d_)
+      throw std::invalid_argument("crossValidateSagittal(): no 3D proximity oracle given");
+    for (const SceneBox& box : scene.obstacles)
+      rects_.push_back(sagittalRect(box, options.obstacle_margin_m));
+
+    for (const LegProfile* leg : {&profile.right_leg, &profile.left_leg}) {
+      parts_.push_back({leg->name + " thigh", model.linkIndex(leg->thigh_link),
+                        model.linkIndex(leg->thigh_link), &profile.outline.thigh});
+      parts_.push_back({leg->name + " shank", model.linkIndex(leg->shank_link),
+                        model.linkIndex(leg->shank_link), &profile.outline.shank});
+      parts_.push_back({leg->name + " foot", ankleLink(model, *leg),
+                        model.linkIndex(leg->foot_link), &profile.outline.foot});
+    }
+    for (const Part& p : parts_)
+      if (p.outline->empty())
+        throw std::invalid_argument("crossValidateSagittal(): the profile's outline for the " +
+                                    p.name + " is empty");
+
+    out_.resize(parts_.size());
+    for (std::size_t i = 0; i < parts_.size(); ++i) out_[i].part = parts_[i].name;
+    for (const Part& p : parts_) {
+      posed_links_.push_back(p.frame_link);
+      posed_links_.push_back(p.link);
+    }
   }
-  for (const Part& p : parts)
-    if (p.outline->empty())
-      throw std::invalid_argument("crossValidateSagittal(): the profile's outline for the " +
-                                  p.name + " is empty");
 
-  std::vector<SagittalConfusion> out(parts.size());
-  for (std::size_t i = 0; i < parts.size(); ++i) out[i].part = parts[i].name;
+  const std::vector<int>& links() const override { return posed_links_; }
 
-  const std::vector<double> samples = sampleTimes(plan, options.sample_period_s);
-  report.samples = samples.size();
-  std::vector<int> posed_links;  // only the legs' links are posed
-  for (const Part& p : parts) {
-    posed_links.push_back(p.frame_link);
-    posed_links.push_back(p.link);
-  }
-  PoseEvaluator pe(plan, model, map, posed_links);
-  std::vector<Point2> posed;
-  for (double t : samples) {
-    const std::vector<Eigen::Isometry3d>& X_WL = pe.at(t);
-    for (std::size_t i = 0; i < parts.size(); ++i) {
-      const Part& part = parts[i];
+  void sample(double t, const std::vector<Eigen::Isometry3d>& X_WL) override {
+    ++samples_;
+    for (std::size_t i = 0; i < parts_.size(); ++i) {
+      const Part& part = parts_[i];
       const Eigen::Isometry3d& X_WF = X_WL[static_cast<std::size_t>(part.frame_link)];
-      posed.clear();
+      posed_.clear();
       for (const Point2& p : *part.outline) {
         const Eigen::Vector3d p_W = transformPoint(X_WF, Eigen::Vector3d(p.x(), 0.0, p.y()));
-        posed.emplace_back(p_W.x(), p_W.z());
+        posed_.emplace_back(p_W.x(), p_W.z());
       }
-      const bool unsafe2d = intersectsAny(posed, rects);
-      const bool unsafe3d = proximity3d(t, part.link, X_WL);
-      SagittalConfusion& c = out[i];
+      const bool unsafe2d = intersectsAny(posed_, rects_);
+      const bool unsafe3d = proximity3d_(t, part.link, X_WL);
+      SagittalConfusion& c = out_[i];
       if (unsafe2d && unsafe3d) {
         ++c.both_unsafe;
       } else if (unsafe2d) {
@@ -112,11 +113,45 @@ void crossValidateSagittal(const Plan& plan, const RobotModel& model, const Robo
       }
     }
   }
-  report.sagittal.insert(report.sagittal.end(), out.begin(), out.end());
-  report.sampled.push_back("sagittal cross-validation: the 2D signed-area check of " +
-                           std::to_string(parts.size()) + " leg parts against " +
-                           std::to_string(rects.size()) + " obstacle rectangles at " +
-                           std::to_string(samples.size()) + " samples, compared with 3D");
+
+  void finish(VerificationReport& report) override {
+    report.samples = samples_;
+    report.sagittal.insert(report.sagittal.end(), out_.begin(), out_.end());
+    report.sampled.push_back("sagittal cross-validation: the 2D signed-area check of " +
+                             std::to_string(parts_.size()) + " leg parts against " +
+                             std::to_string(rects_.size()) + " obstacle rectangles at " +
+                             std::to_string(samples_) + " samples, compared with 3D");
+  }
+
+ private:
+  ObstacleProximity proximity3d_;
+  std::vector<Rect2> rects_;
+  std::vector<Part> parts_;
+  std::vector<int> posed_links_;  ///< only the legs' links are posed
+  std::vector<SagittalConfusion> out_;
+  std::size_t samples_ = 0;    ///< sample() calls
+  std::vector<Point2> posed_;  ///< scratch: an outline in W x-z
+};
+
+}  // namespace
+
+std::unique_ptr<SampleConsumer> makeSagittalCheck(const RobotModel& model,
+                                                  const RobotProfile& profile, const Scene& scene,
+                                                  const VerifyOptions& options,
+                                                  ObstacleProximity proximity3d) {
+  return std::make_unique<SagittalCheck>(model, profile, scene, options, std::move(proximity3d));
+}
+
+void crossValidateSagittal(const Plan& plan, const RobotModel& model, const RobotProfile& profile,
+                           const Scene& scene, const PlanModelMap& map,
+                           const VerifyOptions& options, const ObstacleProximity& proximity3d,
+                           VerificationReport& report) {
+  const std::unique_ptr<SampleConsumer> check =
+      makeSagittalCheck(model, profile, scene, options, proximity3d);
+  const std::vector<double> samples = sampleTimes(plan, options.sample_period_s);
+  report.samples = samples.size();
+  feedSamples(plan, model, map, samples, {check.get()});
+  check->finish(report);
 }
 
 }  // namespace clearstep::detail

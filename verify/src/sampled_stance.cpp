@@ -31,93 +31,168 @@ struct Quantity {
   double tolerance;
 };
 
+/** One support interval of the stance check: its times (start, the samples inside, end) and
+ *  what was measured at them. */
+struct StanceInterval {
+  std::size_t index = 0;  ///< in plan.support()
+  double tb = 0, te = 0;  ///< s
+  std::vector<double> times;
+  std::size_t next = 1;  ///< the entry of times the next sample inside fills
+  std::vector<const LegProfile*> legs;
+  std::vector<std::size_t> foot;
+  /** values[leg][quantity][time] */
+  std::vector<std::vector<std::vector<double>>> values;
+  std::vector<std::vector<Eigen::Vector3d>> origin;
+  /** Per leg: the sole origin and its four corners (x, y) at the interval's start. */
+  std::vector<std::array<Eigen::Vector2d, 5>> reference;
+};
+
+/** checkStance() fed by a shared pass over the samples (see makeStanceCheck()). */
+class StanceCheck final : public SampleConsumer {
+ public:
+  StanceCheck(const Plan& p, const RobotModel& model, const RobotProfile& prof,
+              const PlanModelMap& map, const VerifyOptions& options,
+              const std::vector<double>& sample_times)
+      : plan_(p),
+        profile_(prof),
+        quantities_{{"height", "m", options.stance_height_tolerance_m},
+                    {"tilt", "rad", options.stance_tilt_tolerance_rad},
+                    {"slide", "m", options.stance_slide_tolerance_m}},
+        feet_{model.linkIndex(prof.right_leg.foot_link), model.linkIndex(prof.left_leg.foot_link)},
+        pe_(p, model, map, feet_),  // only the feet are posed
+        samples_(sample_times.size()) {
+    const double w = 0.5 * profile_.sole_width;
+    corners_S_[0] = Eigen::Vector3d(profile_.toe_length, w, 0);
+    corners_S_[1] = Eigen::Vector3d(profile_.toe_length, -w, 0);
+    corners_S_[2] = Eigen::Vector3d(-profile_.heel_length, -w, 0);
+    corners_S_[3] = Eigen::Vector3d(-profile_.heel_length, w, 0);
+    for (std::size_t k = 0; k < plan_.support().size(); ++k) {
+      const SupportInterval& iv = plan_.support()[k];
+      StanceInterval s;
+      s.index = k;
+      s.tb = std::max(iv.t_begin, plan_.startTime());
+      s.te = std::min(iv.t_end, plan_.endTime());
+      if (s.te < s.tb) continue;
+      s.times.push_back(s.tb);
+      for (double t : sample_times)
+        if (t > s.tb && t < s.te) s.times.push_back(t);
+      if (s.te > s.tb) s.times.push_back(s.te);
+      if (iv.support != Support::Left) s.legs.push_back(&profile_.right_leg);
+      if (iv.support != Support::Right) s.legs.push_back(&profile_.left_leg);
+      s.values.assign(s.legs.size(),
+                      std::vector<std::vector<double>>(3, std::vector<double>(s.times.size())));
+      s.origin.assign(s.legs.size(), std::vector<Eigen::Vector3d>(s.times.size()));
+      for (const LegProfile* leg : s.legs)
+        s.foot.push_back(static_cast<std::size_t>(model.linkIndex(leg->foot_link)));
+      s.reference.resize(s.legs.size());
+      measure(s, 0, pe_.at(s.tb));
+      intervals_.push_back(std::move(s));
+    }
+  }
+
+  const std::vector<int>& links() const override { return feet_; }
+
+  void sample(double t, const std::vector<Eigen::Isometry3d>& X_WL) override {
+    for (StanceInterval& s : intervals_) {
+      if (!(t > s.tb && t < s.te)) continue;
+      if (s.next + 1 >= s.times.size() || s.times[s.next] != t)  // the last entry is the end
+        throw std::logic_error("StanceCheck::sample(): t = " + num(t) +
+                               " s is not one of the sample times it was made for");
+      measure(s, s.next++, X_WL);
+    }
+  }
+
+  void finish(VerificationReport& report) override {
+    report.samples = samples_;
+    for (StanceInterval& s : intervals_) {
+      if (s.te > s.tb) measure(s, s.times.size() - 1, pe_.at(s.te));
+      checked_ += s.times.size() * s.legs.size();
+      appendViolations(s, report);
+    }
+    report.sampled.push_back(
+        "stance: sole height, tilt and x-y slide of every supporting foot at " +
+        std::to_string(checked_) + " foot-samples (support interval ends and samples inside)");
+  }
+
+ private:
+  const Plan& plan_;
+  const RobotProfile& profile_;
+  Quantity quantities_[3];
+  Eigen::Vector3d corners_S_[4];
+  std::vector<int> feet_;
+  PoseEvaluator pe_;  ///< the feet at the intervals' ends
+  std::vector<StanceInterval> intervals_;
+  std::size_t samples_ = 0, checked_ = 0;
+
+  /** Height, tilt and slide of the interval's stance soles at times[i] from the poses there. */
+  void measure(StanceInterval& s, std::size_t i, const std::vector<Eigen::Isometry3d>& X_WL) {
+    for (std::size_t f = 0; f < s.legs.size(); ++f) {
+      const Eigen::Isometry3d X_WS = X_WL[s.foot[f]] * s.legs[f]->X_FS;
+      std::array<Eigen::Vector2d, 5> pts;
+      pts[0] = X_WS.translation().head<2>();
+      for (std::size_t c = 0; c < 4; ++c) pts[c + 1] = (X_WS * corners_S_[c]).head<2>();
+      if (i == 0) s.reference[f] = pts;
+      double slide = 0;
+      for (std::size_t p = 0; p < pts.size(); ++p)
+        slide = std::max(slide, (pts[p] - s.reference[f][p]).norm());
+      s.origin[f][i] = X_WS.translation();
+      s.values[f][0][i] = std::abs(X_WS.translation().z());
+      s.values[f][1][i] = tiltOf(X_WS.linear());
+      s.values[f][2][i] = slide;
+    }
+  }
+
+  void appendViolations(const StanceInterval& s, VerificationReport& report) const {
+    const SupportInterval& iv = plan_.support()[s.index];
+    for (std::size_t f = 0; f < s.legs.size(); ++f) {
+      const LegProfile& leg = *s.legs[f];
+      for (int qn = 0; qn < 3; ++qn) {
+        const Quantity& qty = quantities_[qn];
+        const std::vector<double>& v = s.values[f][static_cast<std::size_t>(qn)];
+        std::vector<double> excess(v.size());
+        for (std::size_t i = 0; i < v.size(); ++i) excess[i] = v[i] - qty.tolerance;
+        for (const Stretch& st : violatingStretches(s.times, excess)) {
+          Violation viol;
+          viol.kind = CheckKind::Stance;
+          viol.t = s.times[st.worst];
+          viol.a = leg.foot_link;
+          viol.b = "floor";
+          viol.amount = excess[st.worst];
+          viol.p_WA = s.origin[f][st.worst];
+          viol.detail = leg.name + " stance sole (" + leg.foot_link + ") " + qty.name + " " +
+                        num(v[st.worst]) + " " + qty.unit + " at t = " + num(viol.t) +
+                        " s exceeds the tolerance " + num(qty.tolerance) + " " + qty.unit +
+                        (qn == 2 ? " (x-y drift from its pose at t = " + num(s.tb) + " s)" : "") +
+                        " in support interval " + std::to_string(s.index) + " (" +
+                        toString(iv.support) + ", '" + iv.phase +
+                        "'); from t = " + num(s.times[st.first]) + " to " + num(s.times[st.last]) +
+                        " s";
+          report.violations.push_back(std::move(viol));
+        }
+      }
+    }
+  }
+};
+
 }  // namespace
+
+std::unique_ptr<SampleConsumer> makeStanceCheck(const Plan& plan, const RobotModel& model,
+                                                const RobotProfile& profile,
+                                                const PlanModelMap& map,
+                                                const VerifyOptions& options,
+                                                const std::vector<double>& samples) {
+  return std::make_unique<StanceCheck>(plan, model, profile, map, options, samples);
+}
 
 void checkStance(const Plan& plan, const RobotModel& model, const RobotProfile& profile,
                  const PlanModelMap& map, const VerifyOptions& options,
                  VerificationReport& report) {
   const std::vector<double> samples = sampleTimes(plan, options.sample_period_s);
   report.samples = samples.size();
-  const Quantity quantities[3] = {{"height", "m", options.stance_height_tolerance_m},
-                                  {"tilt", "rad", options.stance_tilt_tolerance_rad},
-                                  {"slide", "m", options.stance_slide_tolerance_m}};
-  const double w = 0.5 * profile.sole_width;
-  const Eigen::Vector3d corners_S[4] = {
-      Eigen::Vector3d(profile.toe_length, w, 0), Eigen::Vector3d(profile.toe_length, -w, 0),
-      Eigen::Vector3d(-profile.heel_length, -w, 0), Eigen::Vector3d(-profile.heel_length, w, 0)};
-  std::size_t checked = 0;
-  PoseEvaluator pe(
-      plan, model, map,  // only the feet are posed
-      {model.linkIndex(profile.right_leg.foot_link), model.linkIndex(profile.left_leg.foot_link)});
-  for (std::size_t k = 0; k < plan.support().size(); ++k) {
-    const SupportInterval& iv = plan.support()[k];
-    const double tb = std::max(iv.t_begin, plan.startTime());
-    const double te = std::min(iv.t_end, plan.endTime());
-    if (te < tb) continue;
-    std::vector<double> times{tb};
-    for (double t : samples)
-      if (t > tb && t < te) times.push_back(t);
-    if (te > tb) times.push_back(te);
-    std::vector<const LegProfile*> legs;
-    if (iv.support != Support::Left) legs.push_back(&profile.right_leg);
-    if (iv.support != Support::Right) legs.push_back(&profile.left_leg);
-    // values[leg][quantity][time]
-    std::vector<std::vector<std::vector<double>>> values(
-        legs.size(), std::vector<std::vector<double>>(3, std::vector<double>(times.size())));
-    std::vector<std::vector<Eigen::Vector3d>> origin(legs.size(),
-                                                     std::vector<Eigen::Vector3d>(times.size()));
-    std::vector<std::size_t> foot(legs.size());
-    for (std::size_t f = 0; f < legs.size(); ++f)
-      foot[f] = static_cast<std::size_t>(model.linkIndex(legs[f]->foot_link));
-    // Per leg: the sole origin and its four corners (x, y) at the interval's start.
-    std::vector<std::array<Eigen::Vector2d, 5>> reference(legs.size());
-    for (std::size_t i = 0; i < times.size(); ++i) {
-      const std::vector<Eigen::Isometry3d>& X_WL = pe.at(times[i]);
-      for (std::size_t f = 0; f < legs.size(); ++f) {
-        const Eigen::Isometry3d X_WS = X_WL[foot[f]] * legs[f]->X_FS;
-        std::array<Eigen::Vector2d, 5> pts;
-        pts[0] = X_WS.translation().head<2>();
-        for (std::size_t c = 0; c < 4; ++c) pts[c + 1] = (X_WS * corners_S[c]).head<2>();
-        if (i == 0) reference[f] = pts;
-        double slide = 0;
-        for (std::size_t p = 0; p < pts.size(); ++p)
-          slide = std::max(slide, (pts[p] - reference[f][p]).norm());
-        origin[f][i] = X_WS.translation();
-        values[f][0][i] = std::abs(X_WS.translation().z());
-        values[f][1][i] = tiltOf(X_WS.linear());
-        values[f][2][i] = slide;
-      }
-    }
-    checked += times.size() * legs.size();
-    for (std::size_t f = 0; f < legs.size(); ++f) {
-      for (int qn = 0; qn < 3; ++qn) {
-        const Quantity& qty = quantities[qn];
-        const std::vector<double>& v = values[f][static_cast<std::size_t>(qn)];
-        std::vector<double> excess(v.size());
-        for (std::size_t i = 0; i < v.size(); ++i) excess[i] = v[i] - qty.tolerance;
-        for (const Stretch& s : violatingStretches(times, excess)) {
-          Violation viol;
-          viol.kind = CheckKind::Stance;
-          viol.t = times[s.worst];
-          viol.a = legs[f]->foot_link;
-          viol.b = "floor";
-          viol.amount = excess[s.worst];
-          viol.p_WA = origin[f][s.worst];
-          viol.detail = legs[f]->name + " stance sole (" + legs[f]->foot_link + ") " + qty.name +
-                        " " + num(v[s.worst]) + " " + qty.unit + " at t = " + num(viol.t) +
-                        " s exceeds the tolerance " + num(qty.tolerance) + " " + qty.unit +
-                        (qn == 2 ? " (x-y drift from its pose at t = " + num(tb) + " s)" : "") +
-                        " in support interval " + std::to_string(k) + " (" + toString(iv.support) +
-                        ", '" + iv.phase + "'); from t = " + num(times[s.first]) + " to " +
-                        num(times[s.last]) + " s";
-          report.violations.push_back(std::move(viol));
-        }
-      }
-    }
-  }
-  report.sampled.push_back("stance: sole height, tilt and x-y slide of every supporting foot at " +
-                           std::to_string(checked) +
-                           " foot-samples (support interval ends and samples inside)");
+  const std::unique_ptr<SampleConsumer> check =
+      makeStanceCheck(plan, model, profile, map, options, samples);
+  feedSamples(plan, model, map, samples, {check.get()});
+  check->finish(report);
 }
 
 void checkKinematics(const Plan& plan, const RobotModel& model, const PlanModelMap& map,

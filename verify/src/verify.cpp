@@ -12,6 +12,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 
@@ -203,28 +205,56 @@ VerificationReport verify(const Plan& plan, const RobotModel& model, const Robot
   report.certified.push_back("collision: " + std::to_string(report.pairs.size()) +
                              " pairs (obstacle, self, floor) in continuous time");
 
-  report.samples = detail::sampleTimes(plan, options.sample_period_s).size();
+  const std::vector<double> samples = detail::sampleTimes(plan, options.sample_period_s);
+  report.samples = samples.size();
   if (options.check_limits) {
     detail::checkJointLimits(plan, model, map, options, report);
     report.sampled.push_back(
         "joint limits: at samples and at the extrema of the polynomial pieces");
   }
+  // Balance, stance and the sagittal check look at the same samples: one pass of plan
+  // evaluation and FK serves them (driven by balance when it runs). Their results are
+  // appended in the order the checks are listed here; an exception a check's construction
+  // throws is thrown where the check comes, as when each check made its own pass.
+  std::unique_ptr<detail::SampleConsumer> stance, sagittal;
+  std::exception_ptr stance_error, sagittal_error;
+  std::vector<detail::SampleConsumer*> consumers;
+  if (options.check_stance) {
+    try {
+      stance = detail::makeStanceCheck(plan, model, profile, map, options, samples);
+      consumers.push_back(stance.get());
+    } catch (...) {
+      stance_error = std::current_exception();
+    }
+  }
+  const bool check_sagittal = options.check_sagittal && !scene.obstacles.empty();
+  if (check_sagittal) {
+    try {
+      sagittal = detail::makeSagittalCheck(model, profile, scene, options,
+                                           detail::obstacleProximity(cm, options, &pairs, &cert));
+      consumers.push_back(sagittal.get());
+    } catch (...) {
+      sagittal_error = std::current_exception();
+    }
+  }
   if (options.check_balance) {
-    detail::checkBalance(plan, model, profile, map, options, report);
+    detail::checkBalance(plan, model, profile, map, options, report, consumers);
     report.sampled.push_back("balance (CoM, ZMP): at samples");
+  } else {
+    detail::feedSamples(plan, model, map, samples, consumers);
   }
   if (options.check_stance) {
-    detail::checkStance(plan, model, profile, map, options, report);
+    if (stance_error) std::rethrow_exception(stance_error);
+    stance->finish(report);
     report.sampled.push_back("stance contact: at samples");
   }
   if (options.check_kinematics && !plan.targets.empty()) {
     detail::checkKinematics(plan, model, map, options, report);
     report.sampled.push_back("kinematic consistency: at the planned frames' times");
   }
-  if (options.check_sagittal && !scene.obstacles.empty()) {
-    const detail::ObstacleProximity proximity =
-        detail::obstacleProximity(cm, options, &pairs, &cert);
-    detail::crossValidateSagittal(plan, model, profile, scene, map, options, proximity, report);
+  if (check_sagittal) {
+    if (sagittal_error) std::rethrow_exception(sagittal_error);
+    sagittal->finish(report);
     report.sampled.push_back("sagittal 2D cross-validation: at samples");
   }
   for (const std::string& m : missing)
