@@ -21,28 +21,104 @@ double fallingFactorial(int i, int k) {
   return f;
 }
 
+/** A polynomial's ascending coefficients a[0], ..., a[n - 1] (n >= 1, no trailing zero unless
+ *  n == 1): a Polynomial's, or a derivative's kept in a caller's buffer, so that root finding
+ *  allocates nothing for low degrees. */
+struct Coeffs {
+  const double* a;
+  std::size_t n;
+  int degree() const { return static_cast<int>(n) - 1; }
+};
+
+Coeffs coeffsOf(const Polynomial& p) { return {p.coefficients().data(), p.coefficients().size()}; }
+
+/** p(t) by Horner's rule, as Polynomial::value(). */
+double valueOf(Coeffs p, double t) {
+  double v = 0;
+  for (std::size_t i = p.n; i-- > 0;) v = v * t + p.a[i];
+  return v;
+}
+
+/** p'(t), as Polynomial::derivativeValue(t, 1). */
+double slopeOf(Coeffs p, double t) {
+  const int n = p.degree();
+  if (1 > n) return 0.0;
+  double v = 0;
+  for (int i = n; i >= 1; --i) v = v * t + p.a[i] * fallingFactorial(i, 1);
+  return v;
+}
+
+/** @throws std::invalid_argument, as Polynomial() does, when a coefficient is not finite. */
+void requireFinite(const double* a, std::size_t n) {
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!std::isfinite(a[i])) {
+      throw std::invalid_argument("Polynomial(): coefficient " + std::to_string(i) + " is " +
+                                  num(a[i]) + ", not finite");
+    }
+  }
+}
+
+/** p' of a non-constant p (degree >= 1) into d (room for p.n - 1 values), with the trailing
+ *  zeros dropped: the coefficients of Polynomial::derivative(). */
+Coeffs derivativeOf(Coeffs p, double* d) {
+  const std::size_t n = p.n - 1;
+  for (std::size_t j = 0; j < n; ++j)
+    d[j] = p.a[j + 1] * fallingFactorial(static_cast<int>(j) + 1, 1);
+  requireFinite(d, n);
+  std::size_t m = n;
+  while (m > 1 && d[m - 1] == 0.0) --m;
+  return {d, m};
+}
+
+/** n values of T: on the stack up to kInline of them, on the heap beyond. */
+template <class T>
+class Scratch {
+ public:
+  explicit Scratch(std::size_t n) {
+    if (n > kInline) {
+      heap_.resize(n);
+      data_ = heap_.data();
+    }
+  }
+  Scratch(const Scratch&) = delete;
+  Scratch& operator=(const Scratch&) = delete;
+  T* data() { return data_; }
+  T& operator[](std::size_t i) { return data_[i]; }
+
+ private:
+  static constexpr std::size_t kInline = 16;
+  T inline_[kInline];
+  std::vector<T> heap_;
+  T* data_ = inline_;
+};
+
+/** How many roots rootsRecursive() may give for degree n: at most one per break of the
+ *  monotone split, and there are at most 2 + (those of p') breaks, so 2 n; at least 1. */
+std::size_t rootCapacity(int degree) {
+  return std::max<std::size_t>(1, 2 * static_cast<std::size_t>(degree));
+}
+
 /** Horner's rule on |a_k| at |t|: the scale of the rounding error of p(t). */
-double absoluteSum(const std::vector<double>& a, double t) {
+double absoluteSum(Coeffs p, double t) {
   const double at = std::abs(t);
   double s = 0;
-  for (std::size_t i = a.size(); i-- > 0;) s = s * at + std::abs(a[i]);
+  for (std::size_t i = p.n; i-- > 0;) s = s * at + std::abs(p.a[i]);
   return s;
 }
 
 /** -1, 0, +1: the sign of p(t), 0 when |p(t)| is within its rounding bound. */
-int signWithinRounding(const Polynomial& p, double t) {
-  const double v = p.value(t);
+int signWithinRounding(Coeffs p, double t) {
+  const double v = valueOf(p, t);
   const double eps = std::numeric_limits<double>::epsilon();
-  const double bound =
-      4.0 * static_cast<double>(p.coefficients().size()) * eps * absoluteSum(p.coefficients(), t);
+  const double bound = 4.0 * static_cast<double>(p.n) * eps * absoluteSum(p, t);
   if (std::abs(v) <= bound) return 0;
   return v > 0 ? 1 : -1;
 }
 
 /** Moves the bracket end that has the sign of p(x) to x (x inside the bracket); true when p(x)
  *  is exactly 0. */
-bool narrow(const Polynomial& p, double x, double& lo, double& hi, int sign_lo) {
-  const double v = p.value(x);
+bool narrow(Coeffs p, double x, double& lo, double& hi, int sign_lo) {
+  const double v = valueOf(p, x);
   if (v == 0) {
     lo = hi = x;
     return true;
@@ -56,12 +132,12 @@ bool narrow(const Polynomial& p, double x, double& lo, double& hi, int sign_lo) 
  *  shrink the bracket (each step only replaces a bracket end by a point with the same sign, so
  *  the bracket stays valid whatever Newton does), then a bracket of about 1e-12 of the root's
  *  scale around Newton's estimate is tried: bisection then needs about 40 steps fewer. */
-double bisect(const Polynomial& p, double lo, double hi, int sign_lo) {
+double bisect(Coeffs p, double lo, double hi, int sign_lo) {
   double x = 0.5 * (lo + hi);
   for (int it = 0; it < 4; ++it) {
-    const double d = p.derivativeValue(x, 1);
+    const double d = slopeOf(p, x);
     if (!(std::abs(d) > 0)) break;
-    const double next = x - p.value(x) / d;
+    const double next = x - valueOf(p, x) / d;
     if (!(next > lo && next < hi)) break;
     x = next;
   }
@@ -74,7 +150,7 @@ double bisect(const Polynomial& p, double lo, double hi, int sign_lo) {
   for (int it = 0; it < 200; ++it) {
     const double mid = 0.5 * (lo + hi);
     if (!(mid > lo && mid < hi)) break;  // adjacent doubles: converged
-    const double v = p.value(mid);
+    const double v = valueOf(p, mid);
     if (v == 0) return mid;
     if ((v > 0) == (sign_lo > 0)) {
       lo = mid;
@@ -83,29 +159,36 @@ double bisect(const Polynomial& p, double lo, double hi, int sign_lo) {
     }
   }
   // The end with the smaller |p| is the better estimate.
-  return std::abs(p.value(lo)) <= std::abs(p.value(hi)) ? lo : hi;
+  return std::abs(valueOf(p, lo)) <= std::abs(valueOf(p, hi)) ? lo : hi;
 }
 
-/** Roots of a non-zero p in [a, b], a <= b, by monotone splitting (see the header). */
-std::vector<double> rootsRecursive(const Polynomial& p, double a, double b) {
-  std::vector<double> roots;
-  if (p.degree() == 0) return roots;  // a non-zero constant
-  std::vector<double> breaks{a};
-  for (double c : rootsRecursive(p.derivative(), a, b)) {
-    if (c > breaks.back() && c < b) breaks.push_back(c);
+/** Roots of a non-zero p in [a, b], a <= b, by monotone splitting (see the header), ascending
+ *  and distinct, into roots (room for rootCapacity(p.degree()) values); returns their count. */
+std::size_t rootsRecursive(Coeffs p, double a, double b, double* roots) {
+  if (p.degree() == 0) return 0;  // a non-zero constant
+  Scratch<double> d(p.n - 1);
+  const Coeffs dp = derivativeOf(p, d.data());
+  Scratch<double> critical(rootCapacity(dp.degree()));
+  const std::size_t n_critical = rootsRecursive(dp, a, b, critical.data());
+  Scratch<double> breaks(n_critical + 2);
+  std::size_t n_breaks = 0;
+  breaks[n_breaks++] = a;
+  for (std::size_t i = 0; i < n_critical; ++i) {
+    const double c = critical[i];
+    if (c > breaks[n_breaks - 1] && c < b) breaks[n_breaks++] = c;
   }
-  if (b > a) breaks.push_back(b);
-  std::vector<int> signs(breaks.size());
-  for (std::size_t i = 0; i < breaks.size(); ++i) signs[i] = signWithinRounding(p, breaks[i]);
-  for (std::size_t i = 0; i < breaks.size(); ++i) {
-    if (signs[i] == 0) roots.push_back(breaks[i]);
-    if (i + 1 < breaks.size() && signs[i] * signs[i + 1] < 0) {
-      roots.push_back(bisect(p, breaks[i], breaks[i + 1], signs[i]));
+  if (b > a) breaks[n_breaks++] = b;
+  Scratch<int> signs(n_breaks);
+  for (std::size_t i = 0; i < n_breaks; ++i) signs[i] = signWithinRounding(p, breaks[i]);
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < n_breaks; ++i) {
+    if (signs[i] == 0) roots[n++] = breaks[i];
+    if (i + 1 < n_breaks && signs[i] * signs[i + 1] < 0) {
+      roots[n++] = bisect(p, breaks[i], breaks[i + 1], signs[i]);
     }
   }
-  std::sort(roots.begin(), roots.end());
-  roots.erase(std::unique(roots.begin(), roots.end()), roots.end());
-  return roots;
+  std::sort(roots, roots + n);
+  return static_cast<std::size_t>(std::unique(roots, roots + n) - roots);
 }
 
 void checkInterval(const char* fn, double a, double b) {
@@ -120,12 +203,7 @@ void checkInterval(const char* fn, double a, double b) {
 Polynomial::Polynomial() : coefficients_{0.0} {}
 
 Polynomial::Polynomial(std::vector<double> coefficients) : coefficients_(std::move(coefficients)) {
-  for (std::size_t i = 0; i < coefficients_.size(); ++i) {
-    if (!std::isfinite(coefficients_[i])) {
-      throw std::invalid_argument("Polynomial(): coefficient " + std::to_string(i) + " is " +
-                                  num(coefficients_[i]) + ", not finite");
-    }
-  }
+  requireFinite(coefficients_.data(), coefficients_.size());
   while (coefficients_.size() > 1 && coefficients_.back() == 0.0) coefficients_.pop_back();
   if (coefficients_.empty()) coefficients_.push_back(0.0);
 }
@@ -170,21 +248,28 @@ std::vector<double> Polynomial::realRoots(double a, double b) const {
         "Polynomial::realRoots(): the zero polynomial vanishes on all of [" + num(a) + ", " +
         num(b) + "]");
   }
-  return rootsRecursive(*this, a, b);
+  Scratch<double> roots(rootCapacity(degree()));
+  const std::size_t n = rootsRecursive(coeffsOf(*this), a, b, roots.data());
+  return std::vector<double>(roots.data(), roots.data() + n);
 }
 
 Extrema Polynomial::extrema(double a, double b) const {
   checkInterval("Polynomial::extrema", a, b);
-  std::vector<double> candidates{a};
+  // a, the real roots of p' in [a, b], b; on the stack for low degrees.
+  Scratch<double> candidates(rootCapacity(degree()) + 2);
+  std::size_t n = 0;
+  candidates[n++] = a;
   if (degree() >= 2) {
-    for (double c : rootsRecursive(derivative(), a, b)) candidates.push_back(c);
+    Scratch<double> d(coefficients_.size() - 1);
+    n += rootsRecursive(derivativeOf(coeffsOf(*this), d.data()), a, b, candidates.data() + n);
   }
-  candidates.push_back(b);
-  std::sort(candidates.begin(), candidates.end());
+  candidates[n++] = b;
+  std::sort(candidates.data(), candidates.data() + n);
   Extrema e;
-  e.t_min = e.t_max = candidates.front();
-  e.min = e.max = value(candidates.front());
-  for (double t : candidates) {
+  e.t_min = e.t_max = candidates[0];
+  e.min = e.max = value(candidates[0]);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double t = candidates[i];
     const double v = value(t);
     if (v < e.min) {
       e.min = v;
