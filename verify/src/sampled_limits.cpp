@@ -73,6 +73,9 @@ std::vector<Candidate> candidates(const PiecewisePolynomial& f, const std::vecto
 void appendStretches(const std::vector<Candidate>& c, const std::vector<double>& excess,
                      CheckKind kind, const std::string& joint, const std::string& unit,
                      const std::string& limit_text, VerificationReport& report) {
+  // Most joints never come near their limits: then there is no stretch to look for.
+  if (std::all_of(excess.begin(), excess.end(), [](double e) { return e - kLimitSlack <= 0; }))
+    return;
   std::vector<double> t(c.size()), slack_excess(c.size());
   for (std::size_t i = 0; i < c.size(); ++i) {
     t[i] = c[i].t;
