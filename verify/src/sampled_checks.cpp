@@ -88,6 +88,11 @@ PoseEvaluator::PoseEvaluator(const Plan& plan, const RobotModel& model, const Pl
 }
 
 const std::vector<Eigen::Isometry3d>& PoseEvaluator::at(double t, bool velocities) {
+  at(t, velocities, X_WL_);
+  return X_WL_;
+}
+
+void PoseEvaluator::at(double t, bool velocities, std::vector<Eigen::Isometry3d>& X_WL) {
   plan_.state(t, s_);
   requireStateSize("PoseEvaluator::at", map_, s_, s_.q, model_.nq());
   scatter(map_, s_.q, model_.nq(), q_);
@@ -96,10 +101,24 @@ const std::vector<Eigen::Isometry3d>& PoseEvaluator::at(double t, bool velocitie
     scatter(map_, s_.qdot, model_.nq(), qdot_);
   }
   if (all_links_)
-    forwardKinematics(model_, s_.X_WB, q_, X_WL_);
+    forwardKinematics(model_, s_.X_WB, q_, X_WL);
   else
-    forwardKinematics(model_, s_.X_WB, q_, X_WL_, joints_);
-  return X_WL_;
+    forwardKinematics(model_, s_.X_WB, q_, X_WL, joints_);
+}
+
+void feedSamples(const Plan& plan, const RobotModel& model, const PlanModelMap& map,
+                 const std::vector<double>& samples,
+                 const std::vector<SampleConsumer*>& consumers) {
+  if (consumers.empty()) return;
+  std::vector<int> links;
+  for (const SampleConsumer* c : consumers)
+    links.insert(links.end(), c->links().begin(), c->links().end());
+  if (links.empty()) links.push_back(model.rootLink());  // PoseEvaluator: empty means all links
+  PoseEvaluator pe(plan, model, map, links);
+  for (double t : samples) {
+    const std::vector<Eigen::Isometry3d>& X_WL = pe.at(t);
+    for (SampleConsumer* c : consumers) c->sample(t, X_WL);
+  }
 }
 
 std::vector<double> sampleTimes(const Plan& plan, double sample_period_s) {
