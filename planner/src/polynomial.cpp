@@ -39,14 +39,17 @@ double valueOf(Coeffs p, double t) {
   return v;
 }
 
-/** p'(t), as Polynomial::derivativeValue(t, 1). */
-double slopeOf(Coeffs p, double t) {
+/** The k-th derivative of p at t (k >= 1), by Horner's rule on the derivative's coefficients. */
+double derivativeValueOf(Coeffs p, double t, int k) {
   const int n = p.degree();
-  if (1 > n) return 0.0;
+  if (k > n) return 0.0;
   double v = 0;
-  for (int i = n; i >= 1; --i) v = v * t + p.a[i] * fallingFactorial(i, 1);
+  for (int i = n; i >= k; --i) v = v * t + p.a[i] * fallingFactorial(i, k);
   return v;
 }
+
+/** p'(t), as Polynomial::derivativeValue(t, 1). */
+double slopeOf(Coeffs p, double t) { return derivativeValueOf(p, t, 1); }
 
 /** @throws std::invalid_argument, as Polynomial() does, when a coefficient is not finite. */
 void requireFinite(const double* a, std::size_t n) {
@@ -210,11 +213,7 @@ Polynomial::Polynomial(std::vector<double> coefficients) : coefficients_(std::mo
 
 bool Polynomial::isZero() const { return coefficients_.size() == 1 && coefficients_[0] == 0.0; }
 
-double Polynomial::value(double t) const {
-  double v = 0;
-  for (std::size_t i = coefficients_.size(); i-- > 0;) v = v * t + coefficients_[i];
-  return v;
-}
+double Polynomial::value(double t) const { return valueOf(coeffsOf(*this), t); }
 
 double Polynomial::derivativeValue(double t, int k) const {
   if (k < 0) {
@@ -222,11 +221,7 @@ double Polynomial::derivativeValue(double t, int k) const {
                                 " is negative");
   }
   if (k == 0) return value(t);
-  const int n = degree();
-  if (k > n) return 0.0;
-  double v = 0;
-  for (int i = n; i >= k; --i) v = v * t + coefficients_[i] * fallingFactorial(i, k);
-  return v;
+  return derivativeValueOf(coeffsOf(*this), t, k);
 }
 
 Polynomial Polynomial::derivative(int k) const {

@@ -149,7 +149,6 @@ void crossValidateSagittal(const Plan& plan, const RobotModel& model, const Robo
   const std::unique_ptr<SampleConsumer> check =
       makeSagittalCheck(model, profile, scene, options, proximity3d);
   const std::vector<double> samples = sampleTimes(plan, options.sample_period_s);
-  report.samples = samples.size();
   feedSamples(plan, model, map, samples, {check.get()});
   check->finish(report);
 }

@@ -188,7 +188,6 @@ void checkStance(const Plan& plan, const RobotModel& model, const RobotProfile& 
                  const PlanModelMap& map, const VerifyOptions& options,
                  VerificationReport& report) {
   const std::vector<double> samples = sampleTimes(plan, options.sample_period_s);
-  report.samples = samples.size();
   const std::unique_ptr<SampleConsumer> check =
       makeStanceCheck(plan, model, profile, map, options, samples);
   feedSamples(plan, model, map, samples, {check.get()});
