@@ -379,6 +379,7 @@ void BM_VerifyStages(benchmark::State& state) {
     state.counters["n_contain"] = static_cast<double>(s.containment_tests);
     state.counters["n_exact"] = static_cast<double>(s.exact_queries);
     state.counters["n_skipped"] = static_cast<double>(s.futile_skipped);
+    state.counters["n_hull_measured"] = static_cast<double>(s.hull_measured);
   }
 }
 BENCHMARK(BM_VerifyStages)->Unit(benchmark::kMillisecond)->Iterations(1);

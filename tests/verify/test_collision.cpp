@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 #include <random>
 
 namespace clearstep {
@@ -122,6 +123,55 @@ TEST(CollisionEngine, HullBoundIsTightForConvexBodies) {
       EXPECT_GT(h, brute.distance - 1e-6);
     }
   }
+}
+
+TEST(CollisionEngine, MeshDistanceFromHullsIsTheMeshDistanceWhenItAnswers) {
+  // Oracle: brute force over all triangle pairs. Non-convex (lumpy) bodies, where the hull
+  // witnesses often lie off the mesh and the function must decline, and boxes, where the hull
+  // is the mesh and it must answer whenever they are apart.
+  std::mt19937 rng(11);
+  Scene empty;
+  const RobotModel ra = oneBodyRobot(lumpy(0.1, 1), Eigen::Vector3d::Zero());
+  const RobotModel rb = oneBodyRobot(makeBox({0.1, 0.2, 0.05}), Eigen::Vector3d::Zero());
+  const CollisionModel cma = detail::buildCollisionModel(ra, empty);
+  const CollisionModel cmb = detail::buildCollisionModel(rb, empty);
+  const BodyGeometry &L = cma.links[0], &B = cmb.links[0];
+  int answered_lumpy = 0, declined_lumpy = 0, answered_box = 0, separated_box = 0;
+  for (int i = 0; i < 400; ++i) {
+    const bool boxes = i % 2 == 1;
+    const BodyGeometry& A = boxes ? B : L;
+    const Eigen::Isometry3d XA = randomPose(rng, 0.3), XB = randomPose(rng, 0.3);
+    const MeshDistance brute = meshDistance(A.mesh, XA, B.mesh, XB);
+    const std::optional<detail::BodyDistance> h = detail::meshDistanceFromHulls(A, XA, B, XB);
+    if (boxes && !brute.intersecting && brute.distance > 1e-3) {
+      ++separated_box;
+      answered_box += h.has_value();
+    }
+    if (!h) {
+      declined_lumpy += !boxes;
+      continue;
+    }
+    answered_lumpy += !boxes;
+    ASSERT_FALSE(brute.intersecting) << i;
+    EXPECT_GE(h->distance, brute.distance - 1e-12) << i;  // two surface points' distance
+    EXPECT_LE(h->distance, brute.distance + detail::kHullMeasureTolerance) << i;
+    EXPECT_NEAR((h->p_WB - h->p_WA).norm(), h->distance, 1e-12) << i;
+    // The witnesses lie on the triangles named.
+    auto on = [](const BodyGeometry& g, const Eigen::Isometry3d& X, int t,
+                 const Eigen::Vector3d& p) {
+      const auto& tri = g.mesh.triangles[static_cast<std::size_t>(t)];
+      const Triangle3 T{X * g.mesh.vertices[static_cast<std::size_t>(tri[0])],
+                        X * g.mesh.vertices[static_cast<std::size_t>(tri[1])],
+                        X * g.mesh.vertices[static_cast<std::size_t>(tri[2])]};
+      return (closestPointOnTriangle(p, T) - p).norm();
+    };
+    EXPECT_LT(on(A, XA, h->triangle_a, h->p_WA), 1e-12) << i;
+    EXPECT_LT(on(B, XB, h->triangle_b, h->p_WB), 1e-12) << i;
+  }
+  EXPECT_GT(answered_lumpy, 0);
+  EXPECT_GT(declined_lumpy, 0);
+  EXPECT_GT(separated_box, 50);
+  EXPECT_EQ(answered_box, separated_box);
 }
 
 TEST(CollisionEngine, FloorDistanceIsLowestVertex) {

@@ -155,28 +155,96 @@ Eigen::Vector3d supportVertex(const BodyGeometry& g, const Eigen::Isometry3d& X,
 
 }  // namespace
 
-double hullDistanceLowerBound(const BodyGeometry& a, const Eigen::Isometry3d& X_WA,
-                              const BodyGeometry& b, const Eigen::Isometry3d& X_WB) {
-  if (!a.hull || !b.hull || a.hull_vertices.empty() || b.hull_vertices.empty()) return -1;
+namespace {
+
+/** FCL's GJK (libccd) on the hulls and the separating-axis gap along the direction between its
+ *  nearest points: `lower` is -1 when a body has no hull, 0 when they overlap or GJK fails. */
+struct HullGap {
+  double lower = 0;
+  Eigen::Vector3d p_WA = Eigen::Vector3d::Zero(), p_WB = Eigen::Vector3d::Zero();
+};
+
+HullGap hullGap(const BodyGeometry& a, const Eigen::Isometry3d& X_WA, const BodyGeometry& b,
+                const Eigen::Isometry3d& X_WB) {
+  HullGap out;
+  if (!a.hull || !b.hull || a.hull_vertices.empty() || b.hull_vertices.empty()) {
+    out.lower = -1;
+    return out;
+  }
   fcl::DistanceRequestd req(true);  // with the nearest points
   req.gjk_solver_type = fcl::GST_LIBCCD;
   req.distance_tolerance = kGjkTolerance;
   fcl::DistanceResultd res;
   fcl::distance(a.hull.get(), toFcl(X_WA), b.hull.get(), toFcl(X_WB), req, res);
   injectFault(DistanceQuery::Hull, res.min_distance);
-  if (!std::isfinite(res.min_distance)) return 0;  // fail closed: no bound
-  if (res.min_distance <= 0) return 0;
+  if (!std::isfinite(res.min_distance)) return out;  // fail closed: no bound
+  if (res.min_distance <= 0) return out;
   // GJK's distance is not itself a bound (libccd stops when an iteration improves it by less
   // than the tolerance, which does not bound its error). The separating-axis gap along the
   // direction between its nearest points is one: for any unit u, the hulls are at least
   // min_b u.b - max_a u.a apart. With GJK converged, u is the closest direction and the gap is
   // the distance; a poor u only makes the bound weaker.
-  Eigen::Vector3d u = res.nearest_points[1] - res.nearest_points[0];
+  out.p_WA = res.nearest_points[0];
+  out.p_WB = res.nearest_points[1];
+  Eigen::Vector3d u = out.p_WB - out.p_WA;
   const double n = u.norm();
-  if (!std::isfinite(n) || !(n > 0)) return 0;
+  if (!std::isfinite(n) || !(n > 0)) return out;
   u /= n;
   const double gap = u.dot(supportVertex(b, X_WB, -u)) - u.dot(supportVertex(a, X_WA, u));
-  return std::max(0.0, gap - kAxisGuard);
+  out.lower = std::max(0.0, gap - kAxisGuard);
+  return out;
+}
+
+/** The point of g's mesh (posed by X) nearest to p_W, in W, and its triangle, when it is within
+ *  `within` of p_W; triangle -1 otherwise. */
+std::pair<Eigen::Vector3d, int> nearestMeshPoint(const BodyGeometry& g, const Eigen::Isometry3d& X,
+                                                 const Eigen::Vector3d& p_W, double within) {
+  const Eigen::Vector3d p = X.inverse() * p_W;  // in the body frame
+  double best = within * within;
+  int best_t = -1;
+  Eigen::Vector3d best_p = p;
+  for (std::size_t i = 0; i < g.mesh.triangles.size(); ++i) {
+    const auto& tri = g.mesh.triangles[i];
+    const Triangle3 t{g.mesh.vertices[static_cast<std::size_t>(tri[0])],
+                      g.mesh.vertices[static_cast<std::size_t>(tri[1])],
+                      g.mesh.vertices[static_cast<std::size_t>(tri[2])]};
+    const Eigen::Vector3d q = closestPointOnTriangle(p, t);
+    const double d2 = (q - p).squaredNorm();
+    if (d2 <= best) {
+      best = d2;
+      best_t = static_cast<int>(i);
+      best_p = q;
+    }
+  }
+  return {X * best_p, best_t};
+}
+
+}  // namespace
+
+double hullDistanceLowerBound(const BodyGeometry& a, const Eigen::Isometry3d& X_WA,
+                              const BodyGeometry& b, const Eigen::Isometry3d& X_WB) {
+  return hullGap(a, X_WA, b, X_WB).lower;
+}
+
+std::optional<BodyDistance> meshDistanceFromHulls(const BodyGeometry& a,
+                                                  const Eigen::Isometry3d& X_WA,
+                                                  const BodyGeometry& b,
+                                                  const Eigen::Isometry3d& X_WB) {
+  constexpr double kOnSurface = 1e-9;  // m
+  const HullGap h = hullGap(a, X_WA, b, X_WB);
+  if (!(h.lower > 0)) return std::nullopt;
+  const auto [q_a, t_a] = nearestMeshPoint(a, X_WA, h.p_WA, kOnSurface);
+  if (t_a < 0) return std::nullopt;
+  const auto [q_b, t_b] = nearestMeshPoint(b, X_WB, h.p_WB, kOnSurface);
+  if (t_b < 0) return std::nullopt;
+  BodyDistance out;
+  out.distance = (q_b - q_a).norm();
+  if (!(out.distance - h.lower <= kHullMeasureTolerance)) return std::nullopt;
+  out.p_WA = q_a;
+  out.p_WB = q_b;
+  out.triangle_a = t_a;
+  out.triangle_b = t_b;
+  return out;
 }
 
 double facingVertexDistance(const BodyGeometry& a, const Eigen::Isometry3d& X_WA,
@@ -455,9 +523,17 @@ class Certifier {
       const BodyGeometry& A = cm_.links[static_cast<std::size_t>(spec.body_a)];
       const auto [B, X_B] = otherBody(spec, X_WL);
       try {
-        const BodyDistance bd = meshDistanceFcl(A, X_WL[static_cast<std::size_t>(A.link)], *B, X_B);
-        ++stats_.mesh_queries;
-        record(static_cast<int>(p), t, bd.distance, &bd);
+        const Eigen::Isometry3d& X_A = X_WL[static_cast<std::size_t>(A.link)];
+        // From the hulls when their nearest points lie on the meshes (to 1 um; it decides
+        // nothing), else by FCL.
+        std::optional<BodyDistance> bd = meshDistanceFromHulls(A, X_A, *B, X_B);
+        if (bd) {
+          ++stats_.hull_measured;
+        } else {
+          bd = meshDistanceFcl(A, X_A, *B, X_B);
+          ++stats_.mesh_queries;
+        }
+        record(static_cast<int>(p), t, bd->distance, &*bd);
       } catch (...) {
         // No measurement: min_distance stays what the queries saw (nothing is decided here).
       }

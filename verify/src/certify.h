@@ -7,6 +7,7 @@
 #include <clearstep/verify/report.h>
 #include <clearstep/verify/verify.h>
 
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -39,6 +40,7 @@ struct CertifyStats {
   std::size_t floor_queries = 0, floor_certified = 0;
   std::size_t containment_tests = 0, exact_queries = 0;
   std::size_t futile_skipped = 0;  ///< visits whose queries could not certify (skipped)
+  std::size_t hull_measured = 0;   ///< closest-instant measurements from the hulls, no FCL mesh
   double fk_s = 0, motion_s = 0, hull_s = 0, mesh_s = 0, containment_s = 0, exact_s = 0;
   double total_s = 0;
 };
@@ -92,6 +94,19 @@ BodyDistance meshDistanceFcl(const BodyGeometry& a, const Eigen::Isometry3d& X_W
  *  hull. */
 double hullDistanceLowerBound(const BodyGeometry& a, const Eigen::Isometry3d& X_WA,
                               const BodyGeometry& b, const Eigen::Isometry3d& X_WB);
+
+/** The mesh distance from the convex hulls, without FCL's BVH traversal, when it can be had so:
+ *  when the nearest points of the hulls that GJK finds lie (to 1e-9 m) on the mesh surfaces.
+ *  Then the mesh distance lies between the hull lower bound (hullDistanceLowerBound(), the
+ *  meshes being inside their hulls) and the distance of the two mesh points nearest to those
+ *  witnesses, which is returned (with its triangles) when the two are within
+ *  kHullMeasureTolerance. Otherwise, and for bodies without hulls, std::nullopt. Brute force
+ *  over the triangles: a few hundred microseconds less than FCL on coplanar-faced pairs. */
+inline constexpr double kHullMeasureTolerance = 1e-6;  // m
+std::optional<BodyDistance> meshDistanceFromHulls(const BodyGeometry& a,
+                                                  const Eigen::Isometry3d& X_WA,
+                                                  const BodyGeometry& b,
+                                                  const Eigen::Isometry3d& X_WB);
 
 /** The 3D oracle of the sagittal cross-validation: true when the link's mesh is closer than
  *  options.obstacle_margin_m to an obstacle's at t (FCL mesh distance at the link pose the

@@ -24,15 +24,16 @@ struct Candidate {
   double value = 0;
 };
 
-/** Values of f at the samples, at every knot and at every critical point of every piece (the
- *  real roots of the piece's derivative), sorted by time. `extrema` counts the knots and
- *  critical points added. */
-std::vector<Candidate> candidates(const PiecewisePolynomial& f, const std::vector<double>& samples,
-                                  std::size_t& extrema) {
+/** Values of f at every knot and at every critical point of every piece (the real roots of the
+ *  piece's derivative), sorted by time. `extrema` counts them. On each piece the largest and
+ *  smallest values lie among these, so no sample inside the knots goes beyond them. */
+std::vector<Candidate> criticalCandidates(const PiecewisePolynomial& f, std::size_t& extrema) {
   const std::vector<double>& knots = f.knots();
-  // The knots and critical points, piece by piece, then in time order.
   std::vector<Candidate> critical;
-  critical.reserve(3 * f.numPieces());
+  std::size_t most = 0;  // 2 knots and at most degree - 1 critical points per piece
+  for (const Polynomial& p : f.pieces())
+    most += 2 + static_cast<std::size_t>(std::max(p.degree() - 1, 0));
+  critical.reserve(most);
   for (std::size_t k = 0; k < f.numPieces(); ++k) {
     const Polynomial& p = f.pieces()[k];
     const double h = knots[k + 1] - knots[k];
@@ -48,6 +49,14 @@ std::vector<Candidate> candidates(const PiecewisePolynomial& f, const std::vecto
   }
   std::stable_sort(critical.begin(), critical.end(),
                    [](const Candidate& a, const Candidate& b) { return a.t < b.t; });
+  return critical;
+}
+
+/** The critical candidates merged with f's values at the samples, sorted by time. */
+std::vector<Candidate> withSamples(const PiecewisePolynomial& f,
+                                   const std::vector<Candidate>& critical,
+                                   const std::vector<double>& samples) {
+  const std::vector<double>& knots = f.knots();
   // The samples (sorted) with a moving piece index instead of a search per sample: the same
   // piece and local time as f.value(t) for t inside the knots.
   std::vector<Candidate> at_samples;
@@ -68,6 +77,11 @@ std::vector<Candidate> candidates(const PiecewisePolynomial& f, const std::vecto
              [](const Candidate& a, const Candidate& b) { return a.t < b.t; });
   return out;
 }
+
+/** A critical candidate's excess up to which the samples need not be looked at, in the limit's
+ *  unit: the samples inside the knots cannot exceed the critical values (their roots are found
+ *  to far better than this, and an excess is reported only beyond kLimitSlack). */
+constexpr double kClearOfLimit = -1e-7;
 
 /** Appends one violation per stretch of candidates whose excess is > kLimitSlack. */
 void appendStretches(const std::vector<Candidate>& c, const std::vector<double>& excess,
@@ -95,6 +109,27 @@ void appendStretches(const std::vector<Candidate>& c, const std::vector<double>&
   }
 }
 
+/** Checks f against a limit: excess_of(value) is how far a value is beyond it. The samples are
+ *  evaluated only when some critical candidate's excess exceeds kClearOfLimit or a sample lies
+ *  outside the knots; otherwise no sample can be a violation and the result is the same. */
+template <class Excess>
+void checkFunction(const PiecewisePolynomial& f, const std::vector<double>& samples,
+                   std::size_t& extrema, Excess excess_of, CheckKind kind, const std::string& joint,
+                   const std::string& unit, const std::string& limit_text,
+                   VerificationReport& report) {
+  const std::vector<Candidate> critical = criticalCandidates(f, extrema);
+  const bool inside = samples.empty() ||
+                      (samples.front() >= f.knots().front() && samples.back() <= f.knots().back());
+  if (inside && std::all_of(critical.begin(), critical.end(), [&](const Candidate& c) {
+        return excess_of(c.value) <= kClearOfLimit;
+      }))
+    return;
+  const std::vector<Candidate> c = withSamples(f, critical, samples);
+  std::vector<double> excess(c.size());
+  for (std::size_t k = 0; k < c.size(); ++k) excess[k] = excess_of(c[k].value);
+  appendStretches(c, excess, kind, joint, unit, limit_text, report);
+}
+
 }  // namespace
 
 void checkJointLimits(const Plan& plan, const RobotModel& model, const PlanModelMap& map,
@@ -109,21 +144,19 @@ void checkJointLimits(const Plan& plan, const RobotModel& model, const PlanModel
     const bool prismatic = joint.type == JointType::Prismatic;
     if (lim.has_position_limits) {
       ++position_joints;
-      const std::vector<Candidate> c = candidates(plan.joint(i), samples, position_extrema);
-      std::vector<double> excess(c.size());
-      for (std::size_t k = 0; k < c.size(); ++k)
-        excess[k] = std::max(c[k].value - lim.upper, lim.lower - c[k].value);
-      appendStretches(c, excess, CheckKind::JointPosition, joint.name, prismatic ? "m" : "rad",
-                      "the limits [" + num(lim.lower) + ", " + num(lim.upper) + "]", report);
+      checkFunction(
+          plan.joint(i), samples, position_extrema,
+          [&](double v) { return std::max(v - lim.upper, lim.lower - v); },
+          CheckKind::JointPosition, joint.name, prismatic ? "m" : "rad",
+          "the limits [" + num(lim.lower) + ", " + num(lim.upper) + "]", report);
     }
     if (lim.velocity > 0) {
       ++velocity_joints;
-      const std::vector<Candidate> c =
-          candidates(plan.joint(i).derivative(1), samples, velocity_extrema);
-      std::vector<double> excess(c.size());
-      for (std::size_t k = 0; k < c.size(); ++k) excess[k] = std::abs(c[k].value) - lim.velocity;
-      appendStretches(c, excess, CheckKind::JointVelocity, joint.name, prismatic ? "m/s" : "rad/s",
-                      "the velocity limit " + num(lim.velocity), report);
+      checkFunction(
+          plan.joint(i).derivative(1), samples, velocity_extrema,
+          [&](double v) { return std::abs(v) - lim.velocity; }, CheckKind::JointVelocity,
+          joint.name, prismatic ? "m/s" : "rad/s", "the velocity limit " + num(lim.velocity),
+          report);
     }
   }
   report.sampled.push_back("joint limits: position of " + std::to_string(position_joints) +
