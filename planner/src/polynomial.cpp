@@ -32,7 +32,7 @@ struct Coeffs {
 
 Coeffs coeffsOf(const Polynomial& p) { return {p.coefficients().data(), p.coefficients().size()}; }
 
-/** p(t) by Horner's rule, as Polynomial::value(). */
+/** p(t) by Horner's rule, the same loop as Polynomial::value(). */
 double valueOf(Coeffs p, double t) {
   double v = 0;
   for (std::size_t i = p.n; i-- > 0;) v = v * t + p.a[i];
@@ -212,8 +212,6 @@ Polynomial::Polynomial(std::vector<double> coefficients) : coefficients_(std::mo
 }
 
 bool Polynomial::isZero() const { return coefficients_.size() == 1 && coefficients_[0] == 0.0; }
-
-double Polynomial::value(double t) const { return valueOf(coeffsOf(*this), t); }
 
 double Polynomial::derivativeValue(double t, int k) const {
   if (k < 0) {

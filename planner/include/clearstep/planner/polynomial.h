@@ -43,8 +43,13 @@ class Polynomial {
   /** True when every coefficient is exactly zero. */
   bool isZero() const;
 
-  /** p(t), by Horner's rule. Non-finite t gives a non-finite result (no check, hot path). */
-  double value(double t) const;
+  /** p(t), by Horner's rule. Non-finite t gives a non-finite result (no check, hot path:
+   *  inline, the same loop as the root finder's). */
+  double value(double t) const {
+    double v = 0;
+    for (std::size_t i = coefficients_.size(); i-- > 0;) v = v * t + coefficients_[i];
+    return v;
+  }
   /** The k-th derivative p^(k)(t); k = 0 is the value. @throws std::invalid_argument when
    *  k < 0. */
   double derivativeValue(double t, int k) const;
