@@ -793,6 +793,32 @@ TEST(SampledKinematics, TrackFromFkPassesAndPerturbedEntriesFail) {
     }
   }
 
+  // Metamorphic: tracks checked together (two with the same times, which share one FK per
+  // time, and one with other times) give exactly what each gives alone, in track order.
+  FrameTrack other = moved;
+  other.t = test::linspace(0.05, 1.95, 23);
+  other.X_WF.clear();
+  for (double t : other.t) {
+    const PlanState s = plan.state(t);
+    other.X_WF.push_back(
+        forwardKinematics(robot.model, s.X_WB, s.q)[static_cast<std::size_t>(foot)] * track.X_LF);
+  }
+  other.X_WF[5].translation().z() += 0.003;
+  const std::vector<FrameTrack> tracks{moved, other, track, moved};
+  std::vector<Violation> alone;
+  for (const FrameTrack& tr : tracks)
+    for (const Violation& v : run(tr).violations) alone.push_back(v);
+  plan.targets = tracks;
+  VerificationReport together;
+  detail::checkKinematics(plan, robot.model, map, VerifyOptions{}, together);
+  ASSERT_EQ(together.violations.size(), alone.size());
+  EXPECT_EQ(alone.size(), 5u);
+  for (std::size_t i = 0; i < alone.size(); ++i) {
+    EXPECT_EQ(together.violations[i].t, alone[i].t) << i;
+    EXPECT_EQ(together.violations[i].amount, alone[i].amount) << i;
+    EXPECT_EQ(together.violations[i].detail, alone[i].detail) << i;
+  }
+
   FrameTrack unknown = track;
   unknown.link = "NO_SUCH_LINK";
   const std::string m = messageOf([&] { run(unknown); });

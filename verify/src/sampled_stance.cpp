@@ -196,34 +196,54 @@ void checkStance(const Plan& plan, const RobotModel& model, const RobotProfile& 
 
 void checkKinematics(const Plan& plan, const RobotModel& model, const PlanModelMap& map,
                      const VerifyOptions& options, VerificationReport& report) {
-  std::size_t checked = 0;
-  std::vector<int> tracked;  // only the tracked links are posed
-  for (const FrameTrack& track : plan.targets)
-    if (const std::optional<int> link = model.findLink(track.link)) tracked.push_back(*link);
-  PoseEvaluator pe(plan, model, map, tracked);
-  for (std::size_t k = 0; k < plan.targets.size(); ++k) {
+  const std::size_t n_tracks = plan.targets.size();
+  std::vector<int> link_of(n_tracks);
+  auto which = [&](std::size_t k) {
+    return "checkKinematics(): track " + std::to_string(k) + " (link '" + plan.targets[k].link +
+           "')";
+  };
+  for (std::size_t k = 0; k < n_tracks; ++k) {
     const FrameTrack& track = plan.targets[k];
-    const std::string which =
-        "checkKinematics(): track " + std::to_string(k) + " (link '" + track.link + "')";
     const std::optional<int> link = model.findLink(track.link);
     if (!link)
-      throw std::invalid_argument(which + " names a link that model '" + model.name() +
+      throw std::invalid_argument(which(k) + " names a link that model '" + model.name() +
                                   "' does not have");
     if (track.t.size() != track.X_WF.size())
-      throw std::invalid_argument(which + " has " + std::to_string(track.t.size()) + " times but " +
-                                  std::to_string(track.X_WF.size()) + " poses");
+      throw std::invalid_argument(which(k) + " has " + std::to_string(track.t.size()) +
+                                  " times but " + std::to_string(track.X_WF.size()) + " poses");
     if (!track.X_LF.matrix().allFinite())
-      throw std::invalid_argument(which + ": the tracked frame X_LF is not finite");
+      throw std::invalid_argument(which(k) + ": the tracked frame X_LF is not finite");
+    for (std::size_t i = 0; i < track.t.size(); ++i)
+      if (!std::isfinite(track.t[i]) || !track.X_WF[i].matrix().allFinite())
+        throw std::invalid_argument(which(k) + ": entry " + std::to_string(i) +
+                                    " has a non-finite time or pose");
+    link_of[k] = *link;
+  }
+  PoseEvaluator pe(plan, model, map, link_of);  // only the tracked links are posed
+  // FK of each track's link frame at its times. Tracks with the same times (the planner's feet
+  // and waist) share one evaluation per time.
+  std::vector<std::vector<Eigen::Isometry3d>> X_fk(n_tracks);
+  for (std::size_t k = 0; k < n_tracks; ++k) {
+    if (!X_fk[k].empty() || plan.targets[k].t.empty()) continue;
+    std::vector<std::size_t> group;
+    for (std::size_t j = k; j < n_tracks; ++j)
+      if (X_fk[j].empty() && plan.targets[j].t == plan.targets[k].t) group.push_back(j);
+    for (std::size_t j : group) X_fk[j].resize(plan.targets[k].t.size());
+    for (std::size_t i = 0; i < plan.targets[k].t.size(); ++i) {
+      const std::vector<Eigen::Isometry3d>& X_WL = pe.at(plan.targets[k].t[i]);
+      for (std::size_t j : group)
+        X_fk[j][i] = X_WL[static_cast<std::size_t>(link_of[j])] * plan.targets[j].X_LF;
+    }
+  }
+  std::size_t checked = 0;
+  for (std::size_t k = 0; k < n_tracks; ++k) {
+    const FrameTrack& track = plan.targets[k];
     const std::size_t n = track.t.size();
     std::vector<double> pos(n), rot(n);
     for (std::size_t i = 0; i < n; ++i) {
-      if (!std::isfinite(track.t[i]) || !track.X_WF[i].matrix().allFinite())
-        throw std::invalid_argument(which + ": entry " + std::to_string(i) +
-                                    " has a non-finite time or pose");
-      const Eigen::Isometry3d X_fk =
-          pe.at(track.t[i])[static_cast<std::size_t>(*link)] * track.X_LF;
-      pos[i] = (X_fk.translation() - track.X_WF[i].translation()).norm();
-      rot[i] = Eigen::Quaterniond(X_fk.linear())
+      const Eigen::Isometry3d& X = X_fk[k][i];
+      pos[i] = (X.translation() - track.X_WF[i].translation()).norm();
+      rot[i] = Eigen::Quaterniond(X.linear())
                    .angularDistance(Eigen::Quaterniond(track.X_WF[i].linear()));
     }
     checked += n;
