@@ -121,11 +121,26 @@ SelfClearance makeSelfClearance(const RobotModel& model, const RobotProfile& pro
   return out;
 }
 
+namespace {
+
+/** How far any vertex of body b moves from pose X0 to pose X1: the sphere centre's shift plus
+ *  the rotation change's norm (Frobenius, >= the spectral norm) times the sphere radius. */
+double bodyMotion(const SelfClearance::Body& b, const Eigen::Isometry3d& X0,
+                  const Eigen::Isometry3d& X1) {
+  return (X1 * b.centre_L - X0 * b.centre_L).norm() + (X1.linear() - X0.linear()).norm() * b.radius;
+}
+
+}  // namespace
+
 double selfClearance(const RobotModel& model, const SelfClearance& sc,
                      const std::vector<Eigen::Isometry3d>& X_WL, double enough, std::string* pair,
-                     std::vector<Eigen::Vector3d>* warm) {
-  if (warm && warm->size() != sc.pairs.size())
-    warm->assign(sc.pairs.size(), Eigen::Vector3d::Zero());
+                     SelfClearanceMemo* memo) {
+  if (memo && memo->warm.size() != sc.pairs.size()) {
+    memo->warm.assign(sc.pairs.size(), Eigen::Vector3d::Zero());
+    memo->bound.assign(sc.pairs.size(), -std::numeric_limits<double>::infinity());
+    memo->X_A.assign(sc.pairs.size(), Eigen::Isometry3d::Identity());
+    memo->X_B.assign(sc.pairs.size(), Eigen::Isometry3d::Identity());
+  }
   Eigen::Vector3d cold = Eigen::Vector3d::Zero();
   // The bounding spheres first; a body's vertices are posed only for a pair they do not settle.
   std::vector<std::vector<Eigen::Vector3d>> posed(sc.bodies.size());
@@ -139,31 +154,46 @@ double selfClearance(const RobotModel& model, const SelfClearance& sc,
     return posed[i];
   };
   double best = std::numeric_limits<double>::infinity();
+  std::size_t best_k = sc.pairs.size();
   for (std::size_t k = 0; k < sc.pairs.size(); ++k) {
     const auto ia = static_cast<std::size_t>(sc.pairs[k].first),
                ib = static_cast<std::size_t>(sc.pairs[k].second);
     const SelfClearance::Body& A = sc.bodies[ia];
     const SelfClearance::Body& B = sc.bodies[ib];
-    const double spheres = (X_WL[static_cast<std::size_t>(A.link)] * A.centre_L -
-                            X_WL[static_cast<std::size_t>(B.link)] * B.centre_L)
-                               .norm() -
-                           A.radius - B.radius;
+    const Eigen::Isometry3d& X_A = X_WL[static_cast<std::size_t>(A.link)];
+    const Eigen::Isometry3d& X_B = X_WL[static_cast<std::size_t>(B.link)];
+    const double spheres = (X_A * A.centre_L - X_B * B.centre_L).norm() - A.radius - B.radius;
     if (spheres >= enough) continue;  // a lower bound already large enough
-    Eigen::Vector3d& z = warm ? (*warm)[k] : (cold = Eigen::Vector3d::Zero());
+    if (memo && memo->bound[k] - bodyMotion(A, memo->X_A[k], X_A) -
+                        bodyMotion(B, memo->X_B[k], X_B) - 1e-12 >=
+                    enough)
+      continue;  // the earlier bound, less the motion since, is still large enough
+    Eigen::Vector3d& z = memo ? memo->warm[k] : (cold = Eigen::Vector3d::Zero());
     // The direction that settled this pair at the previous, nearby pose first: most pairs stay
     // settled by it, and then no vertex is posed.
     double d = -std::numeric_limits<double>::infinity();
-    if (z.squaredNorm() > 0)
-      d = posedAxisGap(A.p_L, X_WL[static_cast<std::size_t>(A.link)], B.p_L,
-                       X_WL[static_cast<std::size_t>(B.link)], z);
+    if (z.squaredNorm() > 0) d = posedAxisGap(A.p_L, X_A, B.p_L, X_B, z);
     if (!(d >= enough)) d = hullLowerBound(posedVertices(ia), posedVertices(ib), enough, 1e-4, z);
+    if (memo) {
+      memo->bound[k] = d;
+      memo->X_A[k] = X_A;
+      memo->X_B[k] = X_B;
+    }
     if (d < best) {
       best = d;
-      if (pair)
-        *pair = model.links()[static_cast<std::size_t>(sc.bodies[ia].link)].name + " / " +
-                model.links()[static_cast<std::size_t>(sc.bodies[ib].link)].name;
+      best_k = k;
     }
   }
+  if (pair && best_k < sc.pairs.size())
+    *pair = model
+                .links()[static_cast<std::size_t>(
+                    sc.bodies[static_cast<std::size_t>(sc.pairs[best_k].first)].link)]
+                .name +
+            " / " +
+            model
+                .links()[static_cast<std::size_t>(
+                    sc.bodies[static_cast<std::size_t>(sc.pairs[best_k].second)].link)]
+                .name;
   return best;
 }
 

@@ -196,14 +196,24 @@ struct SelfClearance {
 };
 SelfClearance makeSelfClearance(const RobotModel& model, const RobotProfile& profile,
                                 const std::vector<int>& moving_joints);
+/** What selfClearance() carries from one call to the next on a sequence of nearby poses, one
+ *  entry per pair: the direction its iteration ended with, and the bound it reached with the
+ *  two bodies' poses then. */
+struct SelfClearanceMemo {
+  std::vector<Eigen::Vector3d> warm;
+  std::vector<double> bound;                ///< -inf: none yet
+  std::vector<Eigen::Isometry3d> X_A, X_B;  ///< the poses `bound` holds for
+};
 /** The smallest lower bound of the pairs' distances at the link poses X_WL, m; a pair whose bound
  *  reaches `enough` is not refined further (the result is then only known to be >= enough).
- *  `pair` receives "LINK_A / LINK_B" of the smallest. `warm` (one entry per pair, kept by the
- *  caller across calls on a sequence of nearby poses) starts each pair's iteration where the
- *  previous call ended; the result is a lower bound either way. */
+ *  `pair` receives "LINK_A / LINK_B" of the smallest. With `memo` (kept by the caller across
+ *  calls on a sequence of nearby poses), each pair's iteration starts where the previous call
+ *  ended, and a pair whose earlier bound less how far its bodies have moved since (sphere
+ *  centre shift plus rotation change times radius, for each body) still reaches `enough` is
+ *  settled without its vertices; the result is a lower bound either way. */
 double selfClearance(const RobotModel& model, const SelfClearance& sc,
                      const std::vector<Eigen::Isometry3d>& X_WL, double enough,
-                     std::string* pair = nullptr, std::vector<Eigen::Vector3d>* warm = nullptr);
+                     std::string* pair = nullptr, SelfClearanceMemo* memo = nullptr);
 
 /** Lowest z of the posed foot triangle, m. */
 double footLowestZ(const PosedLeg& leg);

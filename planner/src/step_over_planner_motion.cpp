@@ -593,12 +593,12 @@ BalancePass balancePass(const CheckContext& ctx, const Motion& m,
     }
     const SelfClearance& sc = *ctx.self_clearance;
     std::vector<Eigen::Isometry3d> X_WL;
-    std::vector<Eigen::Vector3d> warm;  // each pair's iterate, carried from waypoint to waypoint
+    SelfClearanceMemo memo;  // each pair's iterate and bound, carried from waypoint to waypoint
     for (std::size_t k = 0; k < n; ++k) {
       const Sample& s = samples[k];
       forwardKinematics(model, translation(s.p_WB), out.q[k], X_WL);
       std::string pair;
-      const double d = selfClearance(model, sc, X_WL, o.self_clearance, &pair, &warm);
+      const double d = selfClearance(model, sc, X_WL, o.self_clearance, &pair, &memo);
       out.min_self_clearance = std::min(out.min_self_clearance, d);
       if (d < o.self_clearance && !out.failure) {
         out.failure.kind = FailKind::SelfCollision;

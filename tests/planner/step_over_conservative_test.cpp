@@ -166,6 +166,43 @@ TEST(StepOverConservative, OutlineOnlyPlanIsCaughtByTheMeshRecheck) {
   EXPECT_FALSE(meshes.ok());
 }
 
+TEST(StepOverConservative, SelfClearanceMemoStaysABoundAlongAMotion) {
+  // Two boxes, one turning and sliding toward the other through and past `enough`; oracle: the
+  // brute-force mesh distance at every pose. A bound carried forward from an earlier pose must
+  // be lowered by the motion since: claiming `enough` means the boxes are that far apart.
+  const TriangleMesh a = makeBox({0.10, 0.06, 0.04}), b = makeBox({0.05, 0.08, 0.12});
+  detail::SelfClearance sc;
+  for (int l = 0; l < 2; ++l) {
+    detail::SelfClearance::Body body;
+    body.link = l;
+    body.p_L = (l == 0 ? a : b).vertices;
+    for (const Eigen::Vector3d& p : body.p_L) body.radius = std::max(body.radius, p.norm());
+    sc.bodies.push_back(body);
+  }
+  sc.pairs = {{0, 1}};
+  constexpr double kEnough = 0.05;
+  detail::SelfClearanceMemo memo;
+  int settled = 0, unsettled = 0;
+  for (int k = 0; k <= 400; ++k) {
+    const double s = k / 400.0;
+    std::vector<Eigen::Isometry3d> X(2, Eigen::Isometry3d::Identity());
+    X[1].translation() = Eigen::Vector3d(0.35 - 0.3 * s, 0.02 * std::sin(9 * s), 0.01);
+    X[1].linear() =
+        Eigen::AngleAxisd(2.0 * s, Eigen::Vector3d(0.3, 1, 0.2).normalized()).toRotationMatrix();
+    const double exact = meshDistance(a, X[0], b, X[1]).distance;
+    const double d = detail::selfClearance(hrp2().model, sc, X, kEnough, nullptr, &memo);
+    EXPECT_LE(std::min(d, kEnough), exact + 1e-12) << k;
+    if (d >= kEnough) {
+      EXPECT_GE(exact, kEnough) << k;
+      ++settled;
+    } else {
+      ++unsettled;
+    }
+  }
+  EXPECT_GT(settled, 100);
+  EXPECT_GT(unsettled, 50);
+}
+
 TEST(StepOverConservative, UpperBodyKeepsTheArmsClearOfBodyAndThighs) {
   const PlanResult& r = box130();
   ASSERT_TRUE(r.feasible) << r.reason;
