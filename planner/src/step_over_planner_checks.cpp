@@ -103,7 +103,12 @@ StepOverChecks checkStepOverPlan(const Plan& plan, const RobotModel& model,
                             corners);
       } else {
         double low = detail::footLowestZ(posed);
-        if (o.sagittal_meshes) low = std::min(low, detail::legMeshLowestZ(*leg, posed.X_WM));
+        // Exact where it could lower the smallest swing height so far or be recorded: a value
+        // at or above both changes neither.
+        if (o.sagittal_meshes)
+          low = std::min(
+              low, detail::legMeshLowestZ(*leg, posed.X_WM,
+                                          std::max(out.min_swing_height, -o.floor_tolerance)));
         out.min_swing_height = std::min(out.min_swing_height, low);
         if (low < -o.floor_tolerance) record(out, t, "floor", leg->name + " foot", -low);
       }

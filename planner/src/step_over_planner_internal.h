@@ -11,6 +11,7 @@
 #include <Eigen/Geometry>
 
 #include <array>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -176,8 +177,11 @@ void poseLegMeshes(const LegData& leg, const std::vector<Eigen::Isometry3d>& X_W
  *  `part` (when given) receives the LegMesh::part of the closest mesh. */
 double legMeshRectDistance(const LegData& leg, const std::vector<Eigen::Isometry3d>& X_WM,
                            const Rect2& rect, double cutoff, std::string* part = nullptr);
-/** Lowest world z of the foot link's mesh vertices, m (inf when it has none). */
-double legMeshLowestZ(const LegData& leg, const std::vector<Eigen::Isometry3d>& X_WM);
+/** Lowest world z of the foot link's mesh vertices, m (inf when it has none); exact below
+ *  `above` (by default everywhere). A mesh whose bounding box lies at or above `above` is not
+ *  posed: its box's lowest corner stands in (a lower bound, >= above). */
+double legMeshLowestZ(const LegData& leg, const std::vector<Eigen::Isometry3d>& X_WM,
+                      double above = std::numeric_limits<double>::infinity());
 
 /** The link pairs of the upper-body self-clearance check (StepOverOptions::self_clearance):
  *  every pair of links with collision geometry of which at least one is moved by

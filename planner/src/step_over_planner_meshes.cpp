@@ -214,12 +214,20 @@ double legMeshRectDistance(const LegData& leg, const std::vector<Eigen::Isometry
   return best;
 }
 
-double legMeshLowestZ(const LegData& leg, const std::vector<Eigen::Isometry3d>& X_WM) {
+double legMeshLowestZ(const LegData& leg, const std::vector<Eigen::Isometry3d>& X_WM,
+                      double above) {
   double low = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < leg.meshes.size(); ++i) {
-    if (leg.meshes[i].link != leg.foot_link) continue;
-    for (const Eigen::Vector3d& v : leg.meshes[i].p_L)
-      low = std::min(low, transformPoint(X_WM[i], v).z());
+    const LegMesh& m = leg.meshes[i];
+    if (m.link != leg.foot_link || m.p_L.empty()) continue;
+    double box_low = std::numeric_limits<double>::infinity();
+    for (const Eigen::Vector3d& c : m.box_L)
+      box_low = std::min(box_low, transformPoint(X_WM[i], c).z());
+    if (box_low >= above) {
+      low = std::min(low, box_low);
+      continue;
+    }
+    for (const Eigen::Vector3d& v : m.p_L) low = std::min(low, transformPoint(X_WM[i], v).z());
   }
   return low;
 }

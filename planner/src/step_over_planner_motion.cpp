@@ -252,7 +252,9 @@ Failure evaluateSample(const CheckContext& ctx, const Motion& m, double t, Sampl
       }
     }
     double low = footLowestZ(state->posed);
-    if (o.sagittal_meshes) low = std::min(low, legMeshLowestZ(*leg, state->posed.X_WM));
+    // Exact below the floor tolerance, all the check needs.
+    if (o.sagittal_meshes)
+      low = std::min(low, legMeshLowestZ(*leg, state->posed.X_WM, -o.floor_tolerance));
     if (low < -o.floor_tolerance) {
       Failure f;
       f.kind = FailKind::Floor;

@@ -147,6 +147,45 @@ TEST(StepOverConservative, ClusteredMeshDistanceEqualsTheOneClusterScan) {
   EXPECT_GT(exact, 200) << "enough trials came within the cutoffs";
 }
 
+TEST(StepOverConservative, LowestFootZIsExactBelowItsThresholdAndABoundAbove) {
+  // Oracle: the lowest posed foot vertex by brute force. Below `above` the value must be that
+  // exactly; at or above it, a lower bound that is itself at least `above`.
+  const detail::RobotData robot = detail::makeRobotData(hrp2().model, hrp2().profile);
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int exact = 0, bounded = 0;
+  for (const detail::LegData* leg : {&robot.right, &robot.left}) {
+    for (int trial = 0; trial < 400; ++trial) {
+      std::vector<Eigen::Isometry3d> X(leg->meshes.size());
+      for (Eigen::Isometry3d& x : X) {
+        x = Eigen::Isometry3d::Identity();
+        x.linear() =
+            Eigen::AngleAxisd(0.4 * u(rng), Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized())
+                .toRotationMatrix();
+        x.translation() = Eigen::Vector3d(0.1 * u(rng), 0.1 * u(rng), 0.12 + 0.12 * u(rng));
+      }
+      double brute = std::numeric_limits<double>::infinity();
+      for (std::size_t i = 0; i < leg->meshes.size(); ++i)
+        if (leg->meshes[i].link == leg->foot_link)
+          for (const Eigen::Vector3d& v : leg->meshes[i].p_L)
+            brute = std::min(brute, transformPoint(X[i], v).z());
+      ASSERT_TRUE(std::isfinite(brute));
+      EXPECT_EQ(detail::legMeshLowestZ(*leg, X), brute) << trial;
+      const double above = 0.1 * u(rng);
+      const double z = detail::legMeshLowestZ(*leg, X, above);
+      if (z < above) {
+        ++exact;
+        EXPECT_EQ(z, brute) << trial;
+      } else {
+        ++bounded;
+        EXPECT_LE(z, brute + 1e-12) << trial;
+      }
+    }
+  }
+  EXPECT_GT(exact, 100);
+  EXPECT_GT(bounded, 100);
+}
+
 TEST(StepOverConservative, OutlineOnlyPlanIsCaughtByTheMeshRecheck) {
   // Metamorphic: the paper's method as written (outline-only check, the waist above the stance
   // sole and at constant height) accepts the 50 x 150 mm box with a rear shank whose mesh comes
