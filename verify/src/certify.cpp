@@ -509,8 +509,9 @@ class Certifier {
    *  instant. For each pair whose smallest hull distance at a queried instant is below its
    *  smallest measured mesh distance and within kMeasureWithin of its margin, measure the mesh
    *  distance at that instant (recorded like any query; it decides nothing: certification is
-   *  done). Farther pairs keep the minimum of their queried instants: measuring them all took
-   *  about as long as the rest of the mesh queries on the default plan. */
+   *  done), from the hulls when meshDistanceFromHulls() can, else by FCL. Farther pairs keep
+   *  the minimum of their queried instants: measuring them all took about as long as the rest
+   *  of the mesh queries on the default plan. */
   void measureClosestHullInstants() {
     constexpr double kMeasureWithin = 0.05;  // m
     for (std::size_t p = 0; p < pairs_.size(); ++p) {

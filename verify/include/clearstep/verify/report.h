@@ -53,8 +53,10 @@ struct PairResult {
   CheckKind kind = CheckKind::Obstacle;  ///< Obstacle, SelfCollision or Floor
   std::string a, b;
   double margin = 0;  ///< required clearance, m
-  /** Smallest mesh distance seen at a queried instant, m. When the pair was certified by
-   *  bounds alone (queries == 0) this is certified_lower_bound. */
+  /** Smallest mesh distance seen at a queried instant, m (FCL's; at the closest-instant
+   *  measurement also the hulls' when their nearest points lie on both meshes, within 1 um of
+   *  it). When the pair was certified by bounds alone (queries == 0) this is
+   *  certified_lower_bound. */
   double min_distance = 0;
   double t_min = 0;                  ///< when, s
   double certified_lower_bound = 0;  ///< min over certified intervals of (distance − motion), m
