@@ -184,16 +184,13 @@ double selfClearance(const RobotModel& model, const SelfClearance& sc,
       best_k = k;
     }
   }
-  if (pair && best_k < sc.pairs.size())
-    *pair = model
-                .links()[static_cast<std::size_t>(
-                    sc.bodies[static_cast<std::size_t>(sc.pairs[best_k].first)].link)]
-                .name +
-            " / " +
-            model
-                .links()[static_cast<std::size_t>(
-                    sc.bodies[static_cast<std::size_t>(sc.pairs[best_k].second)].link)]
-                .name;
+  if (pair && best_k < sc.pairs.size()) {
+    auto name = [&](int body) -> const std::string& {
+      return model.links()[static_cast<std::size_t>(sc.bodies[static_cast<std::size_t>(body)].link)]
+          .name;
+    };
+    *pair = name(sc.pairs[best_k].first) + " / " + name(sc.pairs[best_k].second);
+  }
   return best;
 }
 

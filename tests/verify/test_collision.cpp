@@ -159,11 +159,8 @@ TEST(CollisionEngine, MeshDistanceFromHullsIsTheMeshDistanceWhenItAnswers) {
     // The witnesses lie on the triangles named.
     auto on = [](const BodyGeometry& g, const Eigen::Isometry3d& X, int t,
                  const Eigen::Vector3d& p) {
-      const auto& tri = g.mesh.triangles[static_cast<std::size_t>(t)];
-      const Triangle3 T{X * g.mesh.vertices[static_cast<std::size_t>(tri[0])],
-                        X * g.mesh.vertices[static_cast<std::size_t>(tri[1])],
-                        X * g.mesh.vertices[static_cast<std::size_t>(tri[2])]};
-      return (closestPointOnTriangle(p, T) - p).norm();
+      return (closestPointOnTriangle(p, posedTriangle(g.mesh, X, static_cast<std::size_t>(t))) - p)
+          .norm();
     };
     EXPECT_LT(on(A, XA, h->triangle_a, h->p_WA), 1e-12) << i;
     EXPECT_LT(on(B, XB, h->triangle_b, h->p_WB), 1e-12) << i;

@@ -121,14 +121,9 @@ BodyDistance meshDistanceFcl(const BodyGeometry& a, const Eigen::Isometry3d& X_W
   out.triangle_b = static_cast<int>(res.b2);
   if (res.b1 >= 0 && res.b2 >= 0 && static_cast<std::size_t>(res.b1) < a.mesh.triangles.size() &&
       static_cast<std::size_t>(res.b2) < b.mesh.triangles.size()) {
-    auto posed = [](const BodyGeometry& g, const Eigen::Isometry3d& X, int t) {
-      const auto& tri = g.mesh.triangles[static_cast<std::size_t>(t)];
-      return Triangle3{X * g.mesh.vertices[static_cast<std::size_t>(tri[0])],
-                       X * g.mesh.vertices[static_cast<std::size_t>(tri[1])],
-                       X * g.mesh.vertices[static_cast<std::size_t>(tri[2])]};
-    };
     const TriangleDistance td =
-        triangleDistance(posed(a, X_WA, out.triangle_a), posed(b, X_WB, out.triangle_b));
+        triangleDistance(posedTriangle(a.mesh, X_WA, static_cast<std::size_t>(out.triangle_a)),
+                         posedTriangle(b.mesh, X_WB, static_cast<std::size_t>(out.triangle_b)));
     out.p_WA = td.p_A;
     out.p_WB = td.p_B;
   }
@@ -204,11 +199,7 @@ std::pair<Eigen::Vector3d, int> nearestMeshPoint(const BodyGeometry& g, const Ei
   int best_t = -1;
   Eigen::Vector3d best_p = p;
   for (std::size_t i = 0; i < g.mesh.triangles.size(); ++i) {
-    const auto& tri = g.mesh.triangles[i];
-    const Triangle3 t{g.mesh.vertices[static_cast<std::size_t>(tri[0])],
-                      g.mesh.vertices[static_cast<std::size_t>(tri[1])],
-                      g.mesh.vertices[static_cast<std::size_t>(tri[2])]};
-    const Eigen::Vector3d q = closestPointOnTriangle(p, t);
+    const Eigen::Vector3d q = closestPointOnTriangle(p, meshTriangle(g.mesh, i));
     const double d2 = (q - p).squaredNorm();
     if (d2 <= best) {
       best = d2;

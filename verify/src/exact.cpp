@@ -66,13 +66,8 @@ ExactDistanceDecision exactDistanceBelow(const TriangleMesh& a, const Eigen::Iso
   ExactDistanceDecision out;
   if (hint_a >= 0 && hint_b >= 0 && static_cast<std::size_t>(hint_a) < a.triangles.size() &&
       static_cast<std::size_t>(hint_b) < b.triangles.size()) {
-    auto posedTri = [](const TriangleMesh& m, const Eigen::Isometry3d& X, int t) {
-      const auto& ids = m.triangles[static_cast<std::size_t>(t)];
-      return Triangle3{X * m.vertices[static_cast<std::size_t>(ids[0])],
-                       X * m.vertices[static_cast<std::size_t>(ids[1])],
-                       X * m.vertices[static_cast<std::size_t>(ids[2])]};
-    };
-    const K::Triangle_3 ka = ktri(posedTri(a, X_WA, hint_a)), kb = ktri(posedTri(b, X_WB, hint_b));
+    const K::Triangle_3 ka = ktri(posedTriangle(a, X_WA, static_cast<std::size_t>(hint_a))),
+                        kb = ktri(posedTriangle(b, X_WB, static_cast<std::size_t>(hint_b)));
     if (!ka.is_degenerate() && !kb.is_degenerate() && CGAL::do_intersect(ka, kb)) {
       out.intersecting = true;
       out.below_margin = true;

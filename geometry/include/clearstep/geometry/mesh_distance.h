@@ -16,11 +16,29 @@
 #include <Eigen/Geometry>
 
 #include <array>
+#include <cstddef>
 
 namespace clearstep {
 
 /** A triangle given by its three corners, m. */
 using Triangle3 = std::array<Eigen::Vector3d, 3>;
+
+/** Triangle t of the mesh (its three corners), in the mesh frame. No index check (hot paths). */
+inline Triangle3 meshTriangle(const TriangleMesh& m, std::size_t t) {
+  const auto& ids = m.triangles[t];
+  return {m.vertices[static_cast<std::size_t>(ids[0])],
+          m.vertices[static_cast<std::size_t>(ids[1])],
+          m.vertices[static_cast<std::size_t>(ids[2])]};
+}
+
+/** Triangle t of the mesh posed by X_WM (X_WM * corner), in W. No index check (hot paths). */
+inline Triangle3 posedTriangle(const TriangleMesh& m, const Eigen::Isometry3d& X_WM,
+                               std::size_t t) {
+  const auto& ids = m.triangles[t];
+  return {X_WM * m.vertices[static_cast<std::size_t>(ids[0])],
+          X_WM * m.vertices[static_cast<std::size_t>(ids[1])],
+          X_WM * m.vertices[static_cast<std::size_t>(ids[2])]};
+}
 
 /** Closest point of the closed triangle (a, b, c) to point p (a degenerate triangle is treated
  *  as the segment or point it collapses to). m. */
