@@ -43,6 +43,8 @@ PiecewisePolynomial hermiteSpline(const std::vector<PlanWaypoint>& w,
                                   double (*vel)(const PlanWaypoint&, std::size_t), std::size_t i) {
   std::vector<double> knots;
   std::vector<Polynomial> pieces;
+  knots.reserve(w.size());
+  pieces.reserve(w.size());
   for (std::size_t k = 0; k < w.size(); ++k) {
     knots.push_back(w[k].t);
     if (k + 1 < w.size())

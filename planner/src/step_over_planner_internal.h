@@ -43,12 +43,17 @@ struct LegMesh {
   std::vector<Eigen::Vector3d> p_L;           ///< vertices of all its meshes in the link frame, m
   std::vector<std::array<int, 3>> triangles;  ///< indices into p_L, grouped by cluster
   std::array<Eigen::Vector3d, 8> box_L;       ///< corners of the vertices' bounding box in L, m
+  /** A bounding box in L by its centre and half sizes, m. */
+  struct Box {
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero(), half = Eigen::Vector3d::Zero();
+  };
+  Box box;  ///< the vertices' bounding box
   /** Nearby triangles, so that a distance query skips a group by its box: triangles
-   *  [begin, end), their vertices (indices into p_L) and the corners of their bounding box. */
+   *  [begin, end), their vertices (indices into p_L) and their bounding box. */
   struct Cluster {
     int begin = 0, end = 0;
     std::vector<int> vertices;
-    std::array<Eigen::Vector3d, 8> box_L;
+    Box box;
   };
   std::vector<Cluster> clusters;  ///< cover `triangles` in order
 };

@@ -10,6 +10,8 @@
 #include "step_over_planner_internal.h"
 
 #include <clearstep/geometry/kinematics.h>
+#include <clearstep/geometry/link_hulls.h>
+#include <clearstep/geometry/recent_cache.h>
 
 #include <algorithm>
 #include <cmath>
@@ -54,6 +56,10 @@ std::array<Eigen::Vector3d, 8> corners(const Eigen::AlignedBox3d& box) {
   for (int k = 0; k < 8; ++k)
     c[static_cast<std::size_t>(k)] = box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(k));
   return c;
+}
+
+LegMesh::Box centreAndHalf(const Eigen::AlignedBox3d& box) {
+  return {0.5 * (box.min() + box.max()), 0.5 * (box.max() - box.min())};
 }
 
 /** Splits m.triangles into clusters of at most kLeaf triangles: halves by the triangle centroids'
@@ -105,30 +111,39 @@ void clusterTriangles(LegMesh& m) {
     std::sort(c.vertices.begin(), c.vertices.end());
     c.vertices.erase(std::unique(c.vertices.begin(), c.vertices.end()), c.vertices.end());
     c.end = static_cast<int>(m.triangles.size());
-    c.box_L = corners(box);
+    c.box = centreAndHalf(box);
     m.clusters.push_back(std::move(c));
   }
 }
 
-/** The x-z bounding box of the posed points. */
+/** An x-z box. */
 struct Box2 {
-  double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, z0 = x0, z1 = -x0;
+  double x0, x1, z0, z1;
 };
-Box2 projectedBox(const Eigen::Isometry3d& X, const std::array<Eigen::Vector3d, 8>& corners_L) {
-  Box2 b;
-  for (const Eigen::Vector3d& c : corners_L) {
-    const Eigen::Vector3d w = transformPoint(X, c);
-    b.x0 = std::min(b.x0, w.x());
-    b.x1 = std::max(b.x1, w.x());
-    b.z0 = std::min(b.z0, w.z());
-    b.z1 = std::max(b.z1, w.z());
-  }
-  return b;
+
+/** An x-z box around the posed box: the world centre and the half sizes |R| h along x and z
+ *  (the corners' extent), padded by 1e-12 (1 + |p| + |c| + e) m, p the translation, so that
+ *  rounding never makes it smaller than the posed box's projection. */
+Box2 projectedBox(const Eigen::Isometry3d& X, const LegMesh::Box& b) {
+  const Eigen::Matrix3d& R = X.linear();
+  const Eigen::Vector3d& c = b.centre;
+  const Eigen::Vector3d& h = b.half;
+  const double cx = R(0, 0) * c.x() + R(0, 1) * c.y() + R(0, 2) * c.z() + X.translation().x();
+  const double cz = R(2, 0) * c.x() + R(2, 1) * c.y() + R(2, 2) * c.z() + X.translation().z();
+  double ex = std::abs(R(0, 0)) * h.x() + std::abs(R(0, 1)) * h.y() + std::abs(R(0, 2)) * h.z();
+  double ez = std::abs(R(2, 0)) * h.x() + std::abs(R(2, 1)) * h.y() + std::abs(R(2, 2)) * h.z();
+  constexpr double kPad = 1e-12;
+  const double scale = 1.0 + c.cwiseAbs().sum();
+  ex += kPad * (scale + std::abs(X.translation().x()) + ex);
+  ez += kPad * (scale + std::abs(X.translation().z()) + ez);
+  return {cx - ex, cx + ex, cz - ez, cz + ez};
 }
 
 }  // namespace
 
-std::vector<LegMesh> makeLegMeshes(const RobotModel& model, const LegData& leg) {
+namespace {
+
+std::vector<LegMesh> buildLegMeshes(const RobotModel& model, const LegData& leg) {
   std::vector<LegMesh> out;
   for (std::size_t i = 0; i < leg.path.size(); ++i) {
     const int l = model.joints()[static_cast<std::size_t>(leg.path[i])].child_link;
@@ -154,10 +169,32 @@ std::vector<LegMesh> makeLegMeshes(const RobotModel& model, const LegData& leg) 
     }
     if (m.triangles.empty()) continue;
     m.box_L = corners(box);
+    m.box = centreAndHalf(box);
     clusterTriangles(m);
     out.push_back(std::move(m));
   }
   return out;
+}
+
+/** What buildLegMeshes() reads: the model's collision geometry (shared from
+ *  linkCollisionGeometry(), whose cache key covers every link's name, meshes and poses; held
+ *  here, so its address is not reused while cached) and the leg's links. */
+struct LegMeshKey {
+  std::shared_ptr<const std::vector<LinkCollisionGeometry>> geometry;
+  std::vector<int> links;  ///< the child link of each path joint, then thigh, shank, foot, ankle
+  bool operator==(const LegMeshKey& o) const { return geometry == o.geometry && links == o.links; }
+};
+
+}  // namespace
+
+std::vector<LegMesh> makeLegMeshes(const RobotModel& model, const LegData& leg) {
+  static RecentCache<LegMeshKey, std::vector<LegMesh>, 8> cache;
+  LegMeshKey key{linkCollisionGeometry(model), {}};
+  for (int j : leg.path)
+    key.links.push_back(model.joints()[static_cast<std::size_t>(j)].child_link);
+  key.links.insert(key.links.end(),
+                   {leg.thigh_link, leg.shank_link, leg.foot_link, leg.ankle_link});
+  return *cache.get(std::move(key), [&] { return buildLegMeshes(model, leg); });
 }
 
 void poseLegMeshes(const LegData& leg, const LegFrames& frames, std::vector<Eigen::Isometry3d>& X) {
@@ -181,12 +218,12 @@ double legMeshRectDistance(const LegData& leg, const std::vector<Eigen::Isometry
     const LegMesh& m = leg.meshes[i];
     const Eigen::Isometry3d& X = X_WM[i];
     const double limit = std::min(best, cutoff);
-    const Box2 mb = projectedBox(X, m.box_L);
+    const Box2 mb = projectedBox(X, m.box);
     if (boxRectDistance(mb.x0, mb.x1, mb.z0, mb.z1, rect) >= limit) continue;
     p.resize(m.p_L.size());
     double d_mesh = std::numeric_limits<double>::infinity();
     for (const LegMesh::Cluster& c : m.clusters) {
-      const Box2 cb = projectedBox(X, c.box_L);
+      const Box2 cb = projectedBox(X, c.box);
       if (boxRectDistance(cb.x0, cb.x1, cb.z0, cb.z1, rect) >= std::min(d_mesh, limit)) continue;
       for (int v : c.vertices) {
         const Eigen::Vector3d w = transformPoint(X, m.p_L[static_cast<std::size_t>(v)]);

@@ -585,56 +585,57 @@ BalancePass balancePass(const CheckContext& ctx, const Motion& m,
     }
   }
 
-  // The self-clearance check on the final motion (StepOverOptions::self_clearance).
-  out.min_self_clearance = std::numeric_limits<double>::infinity();
+  // The self-clearance check (StepOverOptions::self_clearance) and the balance check (the exact
+  // CoM) on the final motion, at every waypoint, from one forward kinematics per waypoint. A
+  // self-collision is reported before a balance failure, wherever each is.
+  const SelfClearance* sc = nullptr;
   if (o.self_clearance > 0) {
     if (!ctx.self_clearance || ctx.self_clearance_joints != joint_indices) {
       ctx.self_clearance = std::make_shared<const SelfClearance>(
           makeSelfClearance(model, *robot.profile, joint_indices));
       ctx.self_clearance_joints = joint_indices;
     }
-    const SelfClearance& sc = *ctx.self_clearance;
-    std::vector<Eigen::Isometry3d> X_WL;
-    SelfClearanceMemo memo;  // each pair's iterate and bound, carried from waypoint to waypoint
-    for (std::size_t k = 0; k < n; ++k) {
-      const Sample& s = samples[k];
-      forwardKinematics(model, translation(s.p_WB), out.q[k], X_WL);
-      std::string pair;
-      const double d = selfClearance(model, sc, X_WL, o.self_clearance, &pair, &memo);
-      out.min_self_clearance = std::min(out.min_self_clearance, d);
-      if (d < o.self_clearance && !out.failure) {
-        out.failure.kind = FailKind::SelfCollision;
-        out.failure.t = s.t;
-        out.failure.part = s.part;
-        out.failure.where = pair;
-        out.failure.message = "self clearance: " + pair + " may be as close as " +
-                              fmt(std::max(d, 0.0) * 1000, 2) + " mm (lower bound; required " +
-                              fmt(o.self_clearance * 1000, 1) + " mm) at " + at(s.t, s.part);
-      }
-    }
+    sc = ctx.self_clearance.get();
   }
-
-  // The balance check on the final motion: the exact CoM at every waypoint.
+  out.min_self_clearance = std::numeric_limits<double>::infinity();
   out.min_margin = std::numeric_limits<double>::infinity();
+  Failure self_failure, balance_failure;
+  SelfClearanceMemo memo;  // each pair's iterate and bound, carried from waypoint to waypoint
   for (std::size_t k = 0; k < n; ++k) {
     const Sample& s = samples[k];
     const Eigen::Vector3d c = balancer.centerOfMass(translation(s.p_WB), out.q[k]);
+    if (sc) {
+      std::string pair;
+      const double d =
+          selfClearance(model, *sc, balancer.linkPoses(), o.self_clearance, &pair, &memo);
+      out.min_self_clearance = std::min(out.min_self_clearance, d);
+      if (d < o.self_clearance && !self_failure) {
+        self_failure.kind = FailKind::SelfCollision;
+        self_failure.t = s.t;
+        self_failure.part = s.part;
+        self_failure.where = pair;
+        self_failure.message = "self clearance: " + pair + " may be as close as " +
+                               fmt(std::max(d, 0.0) * 1000, 2) + " mm (lower bound; required " +
+                               fmt(o.self_clearance * 1000, 1) + " mm) at " + at(s.t, s.part);
+      }
+    }
     out.com[k] = c;
     const double margin = polygonMargin(c.head<2>(), polygons[static_cast<std::size_t>(s.part)]);
     out.min_margin = std::min(out.min_margin, margin);
-    if (margin < o.balance_margin && !out.failure) {
-      out.failure.kind = FailKind::Balance;
-      out.failure.t = s.t;
-      out.failure.part = s.part;
-      out.failure.where = s.part == kPhase1   ? m.rear_leg->name
-                          : s.part == kPhase3 ? m.front_leg->name
-                                              : "double";
-      out.failure.message = "balance: the CoM ground projection (" + fmt(c.x()) + ", " +
-                            fmt(c.y()) + ") m is " + fmt(margin * 1000, 1) +
-                            " mm inside the support polygon (required " +
-                            fmt(o.balance_margin * 1000, 1) + " mm) at " + at(s.t, s.part);
+    if (margin < o.balance_margin && !balance_failure) {
+      balance_failure.kind = FailKind::Balance;
+      balance_failure.t = s.t;
+      balance_failure.part = s.part;
+      balance_failure.where = s.part == kPhase1   ? m.rear_leg->name
+                              : s.part == kPhase3 ? m.front_leg->name
+                                                  : "double";
+      balance_failure.message = "balance: the CoM ground projection (" + fmt(c.x()) + ", " +
+                                fmt(c.y()) + ") m is " + fmt(margin * 1000, 1) +
+                                " mm inside the support polygon (required " +
+                                fmt(o.balance_margin * 1000, 1) + " mm) at " + at(s.t, s.part);
     }
   }
+  out.failure = self_failure ? self_failure : balance_failure;
   return out;
 }
 

@@ -118,7 +118,7 @@ TEST(StepOverConservative, ClusteredMeshDistanceEqualsTheOneClusterScan) {
       all.begin = 0;
       all.end = static_cast<int>(m.triangles.size());
       for (int v = 0; v < static_cast<int>(m.p_L.size()); ++v) all.vertices.push_back(v);
-      all.box_L = m.box_L;
+      all.box = m.box;
       m.clusters = {all};
     }
     for (int trial = 0; trial < 300; ++trial) {

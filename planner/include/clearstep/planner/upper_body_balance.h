@@ -92,6 +92,10 @@ class UpperBodyBalancer {
                      const Eigen::Vector2d& com_now, const Eigen::Vector2d& target, double dt,
                      const Eigen::VectorXd& q_rest);
 
+  /** The link poses in W (index = link index), forwardKinematics() of the configuration given
+   *  to the last centerOfMass() or comJacobian() call (step() calls comJacobian() on its input
+   *  q). */
+  const std::vector<Eigen::Isometry3d>& linkPoses() const { return X_WL_; }
   /** Configuration indices of the upper-body joints, in the order given. */
   const std::vector<int>& qIndices() const { return q_index_; }
   const UpperBodyBalanceOptions& options() const { return options_; }
