@@ -55,9 +55,15 @@ void childPose(const Eigen::Isometry3d& X_WP, const Joint& j, double q, Eigen::I
     R[2][0] = v * a.x() * a.z() - s * a.y();
     R[1][2] = v * a.y() * a.z() - s * a.x();
     R[2][1] = v * a.y() * a.z() + s * a.x();
+    // R_PJ is often exactly the identity (URDF joints without rpy): then the product is R
+    // itself (1 r + 0 s + 0 u = r in floating point up to the sign of a zero).
+    const bool identity = R_PJ(0, 0) == 1.0 && R_PJ(1, 1) == 1.0 && R_PJ(2, 2) == 1.0 &&
+                          R_PJ(0, 1) == 0.0 && R_PJ(0, 2) == 0.0 && R_PJ(1, 0) == 0.0 &&
+                          R_PJ(1, 2) == 0.0 && R_PJ(2, 0) == 0.0 && R_PJ(2, 1) == 0.0;
     for (int r = 0; r < 3; ++r)
       for (int k = 0; k < 3; ++k)
-        R_PC(r, k) = R_PJ(r, 0) * R[0][k] + R_PJ(r, 1) * R[1][k] + R_PJ(r, 2) * R[2][k];
+        R_PC(r, k) =
+            identity ? R[r][k] : R_PJ(r, 0) * R[0][k] + R_PJ(r, 1) * R[1][k] + R_PJ(r, 2) * R[2][k];
   } else {
     R_PC = R_PJ;
     if (j.type == JointType::Prismatic) p_PC += R_PJ * (j.axis_J * q);

@@ -123,11 +123,12 @@ SelfClearance makeSelfClearance(const RobotModel& model, const RobotProfile& pro
 
 namespace {
 
-/** How far any vertex of body b moves from pose X0 to pose X1: the sphere centre's shift plus
- *  the rotation change's norm (Frobenius, >= the spectral norm) times the sphere radius. */
+/** How far any vertex of body b moves from pose X0 to pose X1 (c1 = X1 * b.centre_L): the
+ *  sphere centre's shift plus the rotation change's norm (Frobenius, >= the spectral norm) times
+ *  the sphere radius. */
 double bodyMotion(const SelfClearance::Body& b, const Eigen::Isometry3d& X0,
-                  const Eigen::Isometry3d& X1) {
-  return (X1 * b.centre_L - X0 * b.centre_L).norm() + (X1.linear() - X0.linear()).norm() * b.radius;
+                  const Eigen::Isometry3d& X1, const Eigen::Vector3d& c1) {
+  return (c1 - X0 * b.centre_L).norm() + (X1.linear() - X0.linear()).norm() * b.radius;
 }
 
 }  // namespace
@@ -153,6 +154,10 @@ double selfClearance(const RobotModel& model, const SelfClearance& sc,
     }
     return posed[i];
   };
+  // Each body's sphere centre in W, posed once for all its pairs.
+  std::vector<Eigen::Vector3d> centre(sc.bodies.size());
+  for (std::size_t i = 0; i < sc.bodies.size(); ++i)
+    centre[i] = X_WL[static_cast<std::size_t>(sc.bodies[i].link)] * sc.bodies[i].centre_L;
   double best = std::numeric_limits<double>::infinity();
   std::size_t best_k = sc.pairs.size();
   for (std::size_t k = 0; k < sc.pairs.size(); ++k) {
@@ -162,10 +167,10 @@ double selfClearance(const RobotModel& model, const SelfClearance& sc,
     const SelfClearance::Body& B = sc.bodies[ib];
     const Eigen::Isometry3d& X_A = X_WL[static_cast<std::size_t>(A.link)];
     const Eigen::Isometry3d& X_B = X_WL[static_cast<std::size_t>(B.link)];
-    const double spheres = (X_A * A.centre_L - X_B * B.centre_L).norm() - A.radius - B.radius;
+    const double spheres = (centre[ia] - centre[ib]).norm() - A.radius - B.radius;
     if (spheres >= enough) continue;  // a lower bound already large enough
-    if (memo && memo->bound[k] - bodyMotion(A, memo->X_A[k], X_A) -
-                        bodyMotion(B, memo->X_B[k], X_B) - 1e-12 >=
+    if (memo && memo->bound[k] - bodyMotion(A, memo->X_A[k], X_A, centre[ia]) -
+                        bodyMotion(B, memo->X_B[k], X_B, centre[ib]) - 1e-12 >=
                     enough)
       continue;  // the earlier bound, less the motion since, is still large enough
     Eigen::Vector3d& z = memo ? memo->warm[k] : (cold = Eigen::Vector3d::Zero());

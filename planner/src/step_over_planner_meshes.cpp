@@ -233,10 +233,16 @@ double legMeshRectDistance(const LegData& leg, const std::vector<Eigen::Isometry
         const auto& t = m.triangles[static_cast<std::size_t>(k)];
         const Point2 &a = p[static_cast<std::size_t>(t[0])], &b = p[static_cast<std::size_t>(t[1])],
                      &cc = p[static_cast<std::size_t>(t[2])];
-        const double bound = boxRectDistance(
-            std::min({a.x(), b.x(), cc.x()}), std::max({a.x(), b.x(), cc.x()}),
-            std::min({a.y(), b.y(), cc.y()}), std::max({a.y(), b.y(), cc.y()}), rect);
-        if (bound >= std::min(d_mesh, limit)) continue;
+        // The triangle's box bound, from its cheapest part first: each axis gap alone is a
+        // lower bound of boxRectDistance() (sqrt(fl(x^2)) == x), so the same triangles are
+        // skipped.
+        const double m_now = std::min(d_mesh, limit);
+        const double dx = std::max({rect.x_min - std::max({a.x(), b.x(), cc.x()}), 0.0,
+                                    std::min({a.x(), b.x(), cc.x()}) - rect.x_max});
+        if (dx >= m_now) continue;
+        const double dz = std::max({rect.z_min - std::max({a.y(), b.y(), cc.y()}), 0.0,
+                                    std::min({a.y(), b.y(), cc.y()}) - rect.z_max});
+        if (dz >= m_now || std::sqrt(dx * dx + dz * dz) >= m_now) continue;
         d_mesh = std::min(d_mesh, triangleRectDistance(a, b, cc, rect));
         if (d_mesh == 0.0) break;
       }
