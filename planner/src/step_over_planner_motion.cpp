@@ -554,8 +554,7 @@ BalancePass balancePass(const CheckContext& ctx, const Motion& m,
     const Sample& next = samples[k + 1];
     configuration(next, q);
     const Eigen::Isometry3d X_WB = translation(next.p_WB);
-    balancer.step(X_WB, q, com.head<2>(), target, next.t - s.t, robot.q_stand);
-    com = balancer.centerOfMass(X_WB, q);
+    com = balancer.step(X_WB, q, com.head<2>(), target, next.t - s.t, robot.q_stand).com_after;
   }
 
   // Smoothing (decision, StepOverOptions::upper_body_smoothing): a moving average over about

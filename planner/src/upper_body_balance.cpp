@@ -61,6 +61,12 @@ UpperBodyBalancer::UpperBodyBalancer(const RobotModel& model,
     upper_.push_back(limited ? joint.limits.upper : std::numeric_limits<double>::infinity());
     speed_.push_back(joint.limits.velocity);
   }
+  {
+    std::vector<int> moved;
+    for (const std::vector<int>& links : subtree_)
+      moved.insert(moved.end(), links.begin(), links.end());
+    posing_ = jointsPosing(model, moved);
+  }
   total_mass_ = model.totalMass();
   if (!(total_mass_ > 0))
     throw std::invalid_argument("UpperBodyBalancer(): model '" + model.name() +
@@ -78,12 +84,16 @@ void UpperBodyBalancer::computePoses(const Eigen::Isometry3d& X_WB, const Eigen:
     p_Cm_[l] = transformPoint(X_WL_[l], model_->links()[l].inertial.p_LCm);
 }
 
-Eigen::Vector3d UpperBodyBalancer::centerOfMass(const Eigen::Isometry3d& X_WB,
-                                                const Eigen::VectorXd& q) {
-  computePoses(X_WB, q);
+Eigen::Vector3d UpperBodyBalancer::bufferCentreOfMass() const {
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
   for (std::size_t l = 0; l < p_Cm_.size(); ++l) c += model_->links()[l].inertial.mass * p_Cm_[l];
   return c / total_mass_;
+}
+
+Eigen::Vector3d UpperBodyBalancer::centerOfMass(const Eigen::Isometry3d& X_WB,
+                                                const Eigen::VectorXd& q) {
+  computePoses(X_WB, q);
+  return bufferCentreOfMass();
 }
 
 Eigen::MatrixXd UpperBodyBalancer::comJacobian(const Eigen::Isometry3d& X_WB,
@@ -118,9 +128,7 @@ UpperBodyStep UpperBodyBalancer::step(const Eigen::Isometry3d& X_WB, Eigen::Vect
   if (!com_now.allFinite() || !target.allFinite())
     throw std::invalid_argument("UpperBodyBalancer::step(): the CoM or the target is not finite");
   const Eigen::MatrixXd J3 = comJacobian(X_WB, q);  // also fills p_Cm_
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  for (std::size_t l = 0; l < p_Cm_.size(); ++l) c += model_->links()[l].inertial.mass * p_Cm_[l];
-  c /= total_mass_;
+  const Eigen::Vector3d c = bufferCentreOfMass();
 
   UpperBodyStep out;
   out.com_predicted = c.head<2>();
@@ -192,6 +200,11 @@ UpperBodyStep UpperBodyBalancer::step(const Eigen::Isometry3d& X_WB, Eigen::Vect
     if (fixed[i]) ++out.saturated;
   }
   out.com_linear = out.com_predicted + J * dq;
+  // Only the upper body moved: re-pose its links (the same arithmetic as a whole-body pass).
+  forwardKinematics(*model_, X_WB, q, X_WL_, posing_);
+  for (std::size_t l = 0; l < p_Cm_.size(); ++l)
+    p_Cm_[l] = transformPoint(X_WL_[l], model_->links()[l].inertial.p_LCm);
+  out.com_after = bufferCentreOfMass();
   return out;
 }
 

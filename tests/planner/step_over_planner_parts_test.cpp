@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -178,6 +179,41 @@ TEST(UpperBodyBalancer, ComAndJacobianMatchTheKinematics) {
     ASSERT_EQ(Ju.cols(), static_cast<Eigen::Index>(b.qIndices().size()));
     for (std::size_t k = 0; k < b.qIndices().size(); ++k)
       EXPECT_LT((Ju.col(static_cast<Eigen::Index>(k)) - J.col(6 + b.qIndices()[k])).norm(), 1e-12);
+  }
+}
+
+TEST(UpperBodyBalancer, ComAfterAStepIsTheWholeBodyCom) {
+  // Independent implementation: step() re-poses only the upper body; its com_after and link
+  // poses must be those of whole-body forward kinematics at the updated q (bit for bit against
+  // a second balancer, which runs the same whole-body pass), along a sequence of steps with
+  // random leg motion in between, as the planner's control loop does.
+  const RobotModel& model = hrp2().model;
+  UpperBodyBalancer b(model, hrp2().profile.upper_body_joints);
+  UpperBodyBalancer fresh(model, hrp2().profile.upper_body_joints);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-0.3, 0.3);
+  Eigen::VectorXd q = robot().q_stand;
+  Eigen::Vector2d com = b.centerOfMass(robot().X_WB_stand, q).head<2>();
+  for (int i = 0; i < 30; ++i) {
+    for (int k = 0; k < model.nq(); ++k)
+      if (std::find(b.qIndices().begin(), b.qIndices().end(), k) == b.qIndices().end())
+        q[k] = robot().q_stand[k] + u(rng);  // the lower body moves between steps
+    Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+    X_WB.translation() = Eigen::Vector3d(u(rng), u(rng), 0.6);
+    X_WB.linear() = Eigen::AngleAxisd(u(rng), Eigen::Vector3d(0.2, 0.9, 0.1).normalized()).matrix();
+    const Eigen::VectorXd q_before = q;
+    const UpperBodyStep s =
+        b.step(X_WB, q, com, com + Eigen::Vector2d(u(rng), u(rng)) * 0.05, 0.01, robot().q_stand);
+    ASSERT_NE(q, q_before) << "step " << i << " moved nothing: the test would not test";
+    const Eigen::Vector3d whole = fresh.centerOfMass(X_WB, q);
+    for (int c = 0; c < 3; ++c) EXPECT_EQ(s.com_after[c], whole[c]) << "step " << i;
+    EXPECT_LT((s.com_after - centerOfMass(model, forwardKinematics(model, X_WB, q))).norm(), 1e-12);
+    const auto X_WL = forwardKinematics(model, X_WB, q);
+    ASSERT_EQ(b.linkPoses().size(), X_WL.size());
+    for (std::size_t l = 0; l < X_WL.size(); ++l)
+      EXPECT_TRUE(b.linkPoses()[l].matrix() == fresh.linkPoses()[l].matrix())
+          << "step " << i << " link " << model.links()[l].name;
+    com = s.com_after.head<2>();
   }
 }
 

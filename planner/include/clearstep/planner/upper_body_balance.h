@@ -63,6 +63,9 @@ struct UpperBodyStep {
   Eigen::Vector2d com_desired = Eigen::Vector2d::Zero();    ///< r_des (x, y), W, m
   Eigen::Vector2d com_predicted = Eigen::Vector2d::Zero();  ///< r_pred before the step, m
   Eigen::Vector2d com_linear = Eigen::Vector2d::Zero();     ///< r_pred + J_u dq (first order), m
+  /** The whole-body CoM p_WCm after the step (3D, m): centerOfMass() of the base pose and the
+   *  updated q, from forward kinematics of the upper body only (the rest did not move). */
+  Eigen::Vector3d com_after = Eigen::Vector3d::Zero();
   int saturated = 0;  ///< joints held at their position or speed box in this step
 };
 
@@ -92,9 +95,8 @@ class UpperBodyBalancer {
                      const Eigen::Vector2d& com_now, const Eigen::Vector2d& target, double dt,
                      const Eigen::VectorXd& q_rest);
 
-  /** The link poses in W (index = link index), forwardKinematics() of the configuration given
-   *  to the last centerOfMass() or comJacobian() call (step() calls comJacobian() on its input
-   *  q). */
+  /** The link poses in W (index = link index), forwardKinematics() of the configuration of the
+   *  last centerOfMass() or comJacobian() call, or of the updated q of the last step(). */
   const std::vector<Eigen::Isometry3d>& linkPoses() const { return X_WL_; }
   /** Configuration indices of the upper-body joints, in the order given. */
   const std::vector<int>& qIndices() const { return q_index_; }
@@ -104,11 +106,14 @@ class UpperBodyBalancer {
   /** Link poses (rotation, origin) and CoMs in W into the buffers: a forward pass over the
    *  joints with 3 x 3 rotations (the same kinematics as forwardKinematics(), faster). */
   void computePoses(const Eigen::Isometry3d& X_WB, const Eigen::VectorXd& q);
+  /** The buffers' CoM, m. */
+  Eigen::Vector3d bufferCentreOfMass() const;
   const RobotModel* model_;
   UpperBodyBalanceOptions options_;
-  std::vector<int> joint_;                     ///< joint indices
-  std::vector<int> q_index_;                   ///< configuration indices
-  std::vector<std::vector<int>> subtree_;      ///< links moved by each joint
+  std::vector<int> joint_;                 ///< joint indices
+  std::vector<int> q_index_;               ///< configuration indices
+  std::vector<std::vector<int>> subtree_;  ///< links moved by each joint
+  std::vector<int> posing_;  ///< the joints posing those links (jointsPosing()), model order
   std::vector<double> lower_, upper_, speed_;  ///< rad, rad, rad/s (0: none)
   double total_mass_ = 0;
   std::vector<Eigen::Isometry3d> X_WL_;  ///< buffer: link poses in W
