@@ -11,6 +11,7 @@
 #include <cmath>
 #include <random>
 #include <stdexcept>
+#include <thread>
 
 namespace clearstep {
 namespace {
@@ -80,6 +81,29 @@ TEST(FitQuarticCubicQuartic, MeetsTheFourteenConditionsOnRandomInputs) {
     const RandomCase r = randomCase(rng);
     SCOPED_TRACE(testing::Message() << "trial " << trial);
     expectFourteenConditions(fitQuarticCubicQuartic(r.c, r.t), r.c, r.t, 1e-9);
+  }
+}
+
+TEST(FitQuarticCubicQuartic, ACachedFactorizationGivesTheFreshFit) {
+  // Independent computation: the fit factorizes its matrix once per knot set and thread. A fit
+  // made after others on the same and on different knots must equal, bit for bit, the same
+  // fit in a new thread (an empty cache): a cache that ignored the knots would hand it b's.
+  std::mt19937 rng(17);
+  for (int trial = 0; trial < 50; ++trial) {
+    const RandomCase a = randomCase(rng), b = randomCase(rng);
+    Values c2 = a.c;
+    for (double& x : c2) x = -0.5 * x + 0.25;
+    fitQuarticCubicQuartic(a.c, a.t);
+    fitQuarticCubicQuartic(b.c, b.t);
+    const PiecewisePolynomial warm = fitQuarticCubicQuartic(c2, a.t);
+    PiecewisePolynomial cold;
+    std::thread([&] { cold = fitQuarticCubicQuartic(c2, a.t); }).join();
+    ASSERT_EQ(warm.numPieces(), cold.numPieces());
+    for (std::size_t i = 0; i < warm.numPieces(); ++i) {
+      const auto w = warm.pieces()[i].coefficients(), c = cold.pieces()[i].coefficients();
+      ASSERT_EQ(w.size(), c.size());
+      for (std::size_t k = 0; k < w.size(); ++k) EXPECT_EQ(w[k], c[k]) << trial << " " << i;
+    }
   }
 }
 
