@@ -84,25 +84,25 @@ Plan::Plan(std::string robot, std::vector<std::string> joint_names,
     fail("a plan needs at least 2 waypoints, got " + std::to_string(waypoints_.size()));
   for (std::size_t k = 0; k < waypoints_.size(); ++k) {
     const PlanWaypoint& w = waypoints_[k];
-    const std::string at = "waypoint " + std::to_string(k) + " (t = " + num(w.t) + " s)";
+    auto at = [&] { return "waypoint " + std::to_string(k) + " (t = " + num(w.t) + " s)"; };
     if (!std::isfinite(w.t)) fail("waypoint " + std::to_string(k) + " has a non-finite time");
     if (k > 0 && !(w.t > waypoints_[k - 1].t))
-      fail(at + " is not after waypoint " + std::to_string(k - 1) +
+      fail(at() + " is not after waypoint " + std::to_string(k - 1) +
            " (t = " + num(waypoints_[k - 1].t) + " s): times must increase strictly");
     if (static_cast<std::size_t>(w.q.size()) != n || static_cast<std::size_t>(w.qdot.size()) != n)
-      fail(at + " has " + std::to_string(w.q.size()) + " joint positions and " +
+      fail(at() + " has " + std::to_string(w.q.size()) + " joint positions and " +
            std::to_string(w.qdot.size()) + " velocities; plan has " + std::to_string(n) +
            " joints");
     if (!w.q.allFinite() || !w.qdot.allFinite()) {
       for (std::size_t i = 0; i < n; ++i)
         if (!std::isfinite(w.q[static_cast<Eigen::Index>(i)]) ||
             !std::isfinite(w.qdot[static_cast<Eigen::Index>(i)]))
-          fail(at + ": joint '" + joint_names_[i] + "' is not finite");
+          fail(at() + ": joint '" + joint_names_[i] + "' is not finite");
     }
     if (!w.p_WB.allFinite() || !w.v_WB.allFinite() || !w.R_WB.coeffs().allFinite())
-      fail(at + ": the base pose or velocity is not finite");
+      fail(at() + ": the base pose or velocity is not finite");
     if (std::abs(w.R_WB.norm() - 1.0) > 1e-9)
-      fail(at + ": the base orientation quaternion has norm " + num(w.R_WB.norm()) + ", not 1");
+      fail(at() + ": the base orientation quaternion has norm " + num(w.R_WB.norm()) + ", not 1");
   }
   if (support_.empty()) fail("no support intervals");
   const double t0 = startTime(), t1 = endTime(), eps = 1e-9;

@@ -699,6 +699,8 @@ Plan assemblePlan(const CheckContext& ctx, const Motion& m, const std::vector<Sa
     FrameTrack track;
     track.link = model.links()[static_cast<std::size_t>(leg->foot_link)].name;
     track.X_LF = leg->X_FS;
+    track.t.reserve(n);
+    track.X_WF.reserve(n);
     for (const Sample& s : samples) {
       const SagittalPose& p = front ? s.front_pose : s.rear_pose;
       track.t.push_back(s.t);
@@ -708,6 +710,8 @@ Plan assemblePlan(const CheckContext& ctx, const Motion& m, const std::vector<Sa
   }
   FrameTrack waist;
   waist.link = model.links()[static_cast<std::size_t>(model.rootLink())].name;
+  waist.t.reserve(n);
+  waist.X_WF.reserve(n);
   for (const Sample& s : samples) {
     waist.t.push_back(s.t);
     waist.X_WF.push_back(translation(s.p_WB));
