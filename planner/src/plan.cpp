@@ -131,7 +131,6 @@ Plan::Plan(std::string robot, std::vector<std::string> joint_names,
         [](const PlanWaypoint& w, std::size_t j) { return w.p_WB[static_cast<Eigen::Index>(j)]; },
         [](const PlanWaypoint& w, std::size_t j) { return w.v_WB[static_cast<Eigen::Index>(j)]; },
         c));
-  for (const PiecewisePolynomial& j : joints_) joint_velocities_.push_back(j.derivative(1));
   for (const PiecewisePolynomial& c : base_) base_velocities_.push_back(c.derivative(1));
   for (std::size_t k = 0; k + 1 < waypoints_.size(); ++k) {
     const double angle = waypoints_[k].R_WB.angularDistance(waypoints_[k + 1].R_WB);
@@ -172,7 +171,7 @@ void Plan::state(double t, PlanState& s) const {
     const auto e = static_cast<Eigen::Index>(i);
     if (inside) {
       s.q[e] = joints_[i].pieces()[k].value(t - a.t);
-      s.qdot[e] = joint_velocities_[i].pieces()[k].value(t - a.t);
+      s.qdot[e] = joints_[i].pieces()[k].slope(t - a.t);
     } else {
       s.q[e] = joints_[i].value(t);  // held at the end value
       s.qdot[e] = 0.0;
@@ -201,7 +200,7 @@ void Plan::state(double t, PlanState& s) const {
 }
 
 double Plan::maxJointSpeed(std::size_t i, double ta, double tb) const {
-  return maxAbs(joint_velocities_.at(i), ta, tb);
+  return maxAbs(joints_.at(i).derivative(1), ta, tb);
 }
 
 double Plan::maxBaseSpeed(double ta, double tb) const {

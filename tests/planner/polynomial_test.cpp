@@ -54,6 +54,26 @@ TEST(Polynomial, ValueAndDerivativesClosedForm) {
   EXPECT_TRUE(p.derivative(5).isZero());
 }
 
+TEST(Polynomial, SlopeIsTheDerivativeBitForBit) {
+  // Plan::state() takes joint velocities from slope() of the position pieces; it must be the
+  // value of the derivative polynomial exactly (as the velocity splines gave it), and
+  // derivativeValue(t, 1); closed form for one case.
+  EXPECT_EQ(Polynomial({1.0, -2.0, 3.0, 0.5}).slope(2.0), -2.0 + 6.0 * 2.0 + 1.5 * 4.0);
+  EXPECT_EQ(Polynomial({4.0}).slope(3.0), 0.0);
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  for (int trial = 0; trial < 400; ++trial) {
+    std::vector<double> c(static_cast<std::size_t>(1 + trial % 9));
+    for (double& x : c) x = u(rng);
+    const Polynomial p(c);
+    const Polynomial d = p.derivative(1);
+    for (double t : {u(rng), u(rng), 0.0, -1e-3}) {
+      EXPECT_EQ(p.slope(t), d.value(t)) << "trial " << trial << " t " << t;
+      EXPECT_EQ(p.slope(t), p.derivativeValue(t, 1)) << "trial " << trial << " t " << t;
+    }
+  }
+}
+
 TEST(Polynomial, TrimsTrailingZerosAndRejectsNonFinite) {
   const Polynomial p({2, 3, 0, 0});
   EXPECT_EQ(p.degree(), 1);

@@ -129,7 +129,8 @@ class Plan {
     return base_.at(static_cast<std::size_t>(c));
   }
 
-  /** Upper bound of |qdot_i| over [ta, tb] (exact maximum of the quadratic pieces). */
+  /** Upper bound of |qdot_i| over [ta, tb] (exact maximum of the quadratic pieces; it
+   *  differentiates the whole spline on each call: O(waypoints)). */
   double maxJointSpeed(std::size_t i, double ta, double tb) const;
   /** Upper bound of the base origin's speed |v_WB| over [ta, tb] (sum of the per-axis maxima). */
   double maxBaseSpeed(double ta, double tb) const;
@@ -149,7 +150,7 @@ class Plan {
   std::vector<std::string> joint_names_;
   std::vector<PlanWaypoint> waypoints_;
   std::vector<SupportInterval> support_;
-  std::vector<PiecewisePolynomial> joints_, joint_velocities_;
+  std::vector<PiecewisePolynomial> joints_;
   std::vector<PiecewisePolynomial> base_, base_velocities_;
   std::vector<double> angular_speed_;  ///< per waypoint interval, rad/s
   std::size_t intervalIndex(double t) const;

@@ -50,6 +50,14 @@ class Polynomial {
     for (std::size_t i = coefficients_.size(); i-- > 0;) v = v * t + coefficients_[i];
     return v;
   }
+  /** p'(t), the same value as derivativeValue(t, 1) and as derivative().value(t) (the same
+   *  Horner steps; inline for hot paths). */
+  double slope(double t) const {
+    double v = 0;
+    for (std::size_t i = coefficients_.size(); i-- > 1;)
+      v = v * t + coefficients_[i] * static_cast<double>(i);
+    return v;
+  }
   /** The k-th derivative p^(k)(t); k = 0 is the value. @throws std::invalid_argument when
    *  k < 0. */
   double derivativeValue(double t, int k) const;
