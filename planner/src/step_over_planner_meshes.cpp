@@ -139,10 +139,6 @@ Box2 projectedBox(const Eigen::Isometry3d& X, const LegMesh::Box& b) {
   return {cx - ex, cx + ex, cz - ez, cz + ez};
 }
 
-}  // namespace
-
-namespace {
-
 std::vector<LegMesh> buildLegMeshes(const RobotModel& model, const LegData& leg) {
   std::vector<LegMesh> out;
   for (std::size_t i = 0; i < leg.path.size(); ++i) {
