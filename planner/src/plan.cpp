@@ -54,8 +54,9 @@ PiecewisePolynomial hermiteSpline(const std::vector<PlanWaypoint>& w,
   return PiecewisePolynomial(std::move(knots), std::move(pieces));
 }
 
-double maxAbs(const PiecewisePolynomial& velocity, double ta, double tb) {
-  const Extrema e = velocity.extrema(ta, tb);
+/** max |f'| over [ta, tb] (the exact extrema of the derivative's pieces). */
+double maxAbsSlope(const PiecewisePolynomial& f, double ta, double tb) {
+  const Extrema e = f.derivative(1).extrema(ta, tb);
   return std::max(std::abs(e.min), std::abs(e.max));
 }
 
@@ -131,7 +132,6 @@ Plan::Plan(std::string robot, std::vector<std::string> joint_names,
         [](const PlanWaypoint& w, std::size_t j) { return w.p_WB[static_cast<Eigen::Index>(j)]; },
         [](const PlanWaypoint& w, std::size_t j) { return w.v_WB[static_cast<Eigen::Index>(j)]; },
         c));
-  for (const PiecewisePolynomial& c : base_) base_velocities_.push_back(c.derivative(1));
   for (std::size_t k = 0; k + 1 < waypoints_.size(); ++k) {
     const double angle = waypoints_[k].R_WB.angularDistance(waypoints_[k + 1].R_WB);
     angular_speed_.push_back(angle / (waypoints_[k + 1].t - waypoints_[k].t));
@@ -200,12 +200,12 @@ void Plan::state(double t, PlanState& s) const {
 }
 
 double Plan::maxJointSpeed(std::size_t i, double ta, double tb) const {
-  return maxAbs(joints_.at(i).derivative(1), ta, tb);
+  return maxAbsSlope(joints_.at(i), ta, tb);
 }
 
 double Plan::maxBaseSpeed(double ta, double tb) const {
   double sq = 0;
-  for (const PiecewisePolynomial& c : base_velocities_) sq += std::pow(maxAbs(c, ta, tb), 2);
+  for (const PiecewisePolynomial& c : base_) sq += std::pow(maxAbsSlope(c, ta, tb), 2);
   return std::sqrt(sq);
 }
 

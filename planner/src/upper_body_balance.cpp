@@ -80,6 +80,10 @@ void UpperBodyBalancer::computePoses(const Eigen::Isometry3d& X_WB, const Eigen:
                                 " entries (model '" + model_->name() + "' has " +
                                 std::to_string(model_->nq()) + ") or a non-finite entry");
   forwardKinematics(*model_, X_WB, q, X_WL_);
+  updateLinkComs();
+}
+
+void UpperBodyBalancer::updateLinkComs() {
   for (std::size_t l = 0; l < p_Cm_.size(); ++l)
     p_Cm_[l] = transformPoint(X_WL_[l], model_->links()[l].inertial.p_LCm);
 }
@@ -202,8 +206,7 @@ UpperBodyStep UpperBodyBalancer::step(const Eigen::Isometry3d& X_WB, Eigen::Vect
   out.com_linear = out.com_predicted + J * dq;
   // Only the upper body moved: re-pose its links (the same arithmetic as a whole-body pass).
   forwardKinematics(*model_, X_WB, q, X_WL_, posing_);
-  for (std::size_t l = 0; l < p_Cm_.size(); ++l)
-    p_Cm_[l] = transformPoint(X_WL_[l], model_->links()[l].inertial.p_LCm);
+  updateLinkComs();
   out.com_after = bufferCentreOfMass();
   return out;
 }

@@ -132,7 +132,9 @@ class Plan {
   /** Upper bound of |qdot_i| over [ta, tb] (exact maximum of the quadratic pieces; it
    *  differentiates the whole spline on each call: O(waypoints)). */
   double maxJointSpeed(std::size_t i, double ta, double tb) const;
-  /** Upper bound of the base origin's speed |v_WB| over [ta, tb] (sum of the per-axis maxima). */
+  /** Upper bound of the base origin's speed |v_WB| over [ta, tb] (the root of the summed
+   *  squares of the per-axis maxima; it differentiates the base splines on each call:
+   *  O(waypoints)). */
   double maxBaseSpeed(double ta, double tb) const;
   /** Upper bound of the base angular speed |w_WB| over [ta, tb] (max over the intervals). */
   double maxBaseAngularSpeed(double ta, double tb) const;
@@ -151,7 +153,7 @@ class Plan {
   std::vector<PlanWaypoint> waypoints_;
   std::vector<SupportInterval> support_;
   std::vector<PiecewisePolynomial> joints_;
-  std::vector<PiecewisePolynomial> base_, base_velocities_;
+  std::vector<PiecewisePolynomial> base_;
   std::vector<double> angular_speed_;  ///< per waypoint interval, rad/s
   std::size_t intervalIndex(double t) const;
 };

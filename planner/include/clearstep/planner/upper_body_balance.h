@@ -106,6 +106,8 @@ class UpperBodyBalancer {
   /** Link poses (rotation, origin) and CoMs in W into the buffers: a forward pass over the
    *  joints with 3 x 3 rotations (the same kinematics as forwardKinematics(), faster). */
   void computePoses(const Eigen::Isometry3d& X_WB, const Eigen::VectorXd& q);
+  /** p_Cm_ from X_WL_. */
+  void updateLinkComs();
   /** The buffers' CoM, m. */
   Eigen::Vector3d bufferCentreOfMass() const;
   const RobotModel* model_;
