@@ -368,7 +368,9 @@ std::string pairsSection(const VerificationReport& r) {
          std::to_string(p.queries), p.violated ? "violated" : (p.undecided ? "undecided" : "ok")},
         p.violated ? "bad" : (p.undecided ? "unk" : nullptr));
   }
-  h += "</tbody></table></details>\n";
+  h += "</tbody></table><p class=\"note\">With 0 queries no mesh distance was measured: the "
+       "min distance is then a lower bound (the convex hulls' distance at a queried instant, or "
+       "the certified lower bound).</p></details>\n";
   return h;
 }
 

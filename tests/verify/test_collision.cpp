@@ -317,7 +317,8 @@ TEST(Certification, ClearMotionIsCertified) {
   const double closest = 0.4995 - (0.3 + 0.01 * (std::cos(0.5) + std::sin(0.5)));
   EXPECT_GE(r.pairs[0].certified_lower_bound, 0.01);
   EXPECT_LE(r.pairs[0].certified_lower_bound, closest + 1e-9);
-  // Without a mesh query (certified by bounds alone) min_distance is the certified bound.
+  // Without a mesh query min_distance is a lower bound (the hull distance at a queried instant,
+  // or the certified bound).
   if (r.pairs[0].queries > 0) {
     EXPECT_GE(r.pairs[0].min_distance, closest - 1e-9);
   }
@@ -433,11 +434,12 @@ void expectSameDecisions(const Plan& plan, const RobotModel& model, const Scene&
     EXPECT_DOUBLE_EQ(a.certified_lower_bound, b.certified_lower_bound);
     EXPECT_LE(b.queries, a.queries);
     // Fewer queried instants: the fast minimum is over a subset of the full one's instants;
-    // with no instant queried at all it is the certified lower bound.
+    // with no mesh distance measured it is a lower bound (a hull distance at a queried instant,
+    // or the certified lower bound).
     if (b.queries > 0) {
       EXPECT_GE(b.min_distance, a.min_distance - 1e-12);
     } else {
-      EXPECT_EQ(b.min_distance, b.certified_lower_bound);
+      EXPECT_GE(b.min_distance, b.certified_lower_bound);
     }
     if (a.violated) {
       EXPECT_EQ(a.min_distance, b.min_distance);

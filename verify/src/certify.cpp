@@ -501,16 +501,27 @@ class Certifier {
    *  smallest measured mesh distance and within kMeasureWithin of its margin, measure the mesh
    *  distance at that instant (recorded like any query; it decides nothing: certification is
    *  done), from the hulls when meshDistanceFromHulls() can, else by FCL. Farther pairs keep
-   *  the minimum of their queried instants: measuring them all took about as long as the rest
-   *  of the mesh queries on the default plan. */
+   *  the minimum of their queried instants (or, with none, that hull distance): measuring them all
+   * took about as long as the rest of the mesh queries on the default plan, and at 5 cm the two
+   * feet side by side (hull distance 4.2 cm beyond the margin) alone took FCL 8 ms, a tenth of
+   * verify() (their inner faces lie parallel, so its traversal prunes little; a box-culled scan of
+   * the triangle pairs was no faster), and the chest against each upper arm 0.6 ms. */
   void measureClosestHullInstants() {
-    constexpr double kMeasureWithin = 0.05;  // m
+    constexpr double kMeasureWithin = 0.03;  // m
     for (std::size_t p = 0; p < pairs_.size(); ++p) {
       const auto [t, dh] = closest_hull_[p];
       PairResult& r = acc_[p].result;
-      if (!(dh < r.min_distance - 1e-4) || dh - r.margin > kMeasureWithin) continue;
       const PairSpec& spec = pairs_[p];
-      if (spec.kind == CheckKind::Floor) continue;
+      if (!(dh < r.min_distance - 1e-4) || spec.kind == CheckKind::Floor) continue;
+      if (dh - r.margin > kMeasureWithin) {
+        // Not measured. A pair with no mesh distance at all gets its closest hull distance (a
+        // lower bound of the mesh distance at t) instead of the looser certified bound.
+        if (r.queries == 0) {
+          r.min_distance = dh;
+          r.t_min = t;
+        }
+        continue;
+      }
       const std::vector<Eigen::Isometry3d>& X_WL = pose_.at(t);
       const BodyGeometry& A = cm_.links[static_cast<std::size_t>(spec.body_a)];
       const auto [B, X_B] = otherBody(spec, X_WL);
@@ -1007,6 +1018,7 @@ CertificationResult certifyCollisions(const Plan& plan, const RobotModel& model,
     s.containment_tests += t.containment_tests;
     s.exact_queries += t.exact_queries;
     s.futile_skipped += t.futile_skipped;
+    s.hull_measured += t.hull_measured;
     s.fk_s += t.fk_s;
     s.motion_s += t.motion_s;
     s.hull_s += t.hull_s;

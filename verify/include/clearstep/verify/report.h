@@ -55,8 +55,10 @@ struct PairResult {
   double margin = 0;  ///< required clearance, m
   /** Smallest mesh distance seen at a queried instant, m (FCL's; at the closest-instant
    *  measurement also the hulls' when their nearest points lie on both meshes, within 1 um of
-   *  it). When the pair was certified by bounds alone (queries == 0) this is
-   *  certified_lower_bound. */
+   *  it). With no mesh distance measured (queries == 0) it is a lower bound instead: the
+   *  pair's smallest hull distance at a queried instant (pairs whose hulls stay more than 3 cm
+   *  beyond their margin are not measured), or certified_lower_bound when no hull was queried
+   *  either (certified by bounding spheres alone). */
   double min_distance = 0;
   double t_min = 0;                  ///< when, s
   double certified_lower_bound = 0;  ///< min over certified intervals of (distance − motion), m
