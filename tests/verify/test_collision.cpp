@@ -218,6 +218,43 @@ TEST(ExactCheck, PointInMesh) {
   EXPECT_FALSE(detail::exactPointInMesh({2.0, 0.0, 0.51}, ball, X));
 }
 
+TEST(ExactCheck, PointInMeshOfTwoDisjointBoxesAgreesWithTheBoxes) {
+  // Two boxes in one mesh (a non-convex solid with a gap between its parts), posed by a
+  // rotation and a shift: a point is inside iff it is inside either box. Points at least 1e-6
+  // from every face plane, drawn from a region larger than the mesh's bounding box, so that
+  // both the early "outside the box" answer and the culled ray parity are exercised.
+  TriangleMesh mesh = makeBox({0.2, 0.1, 0.1});
+  const TriangleMesh second = makeBox({0.1, 0.3, 0.05});
+  const Eigen::Vector3d shift_second(0.25, 0.05, 0.02);
+  for (const Eigen::Vector3d& v : second.vertices) mesh.vertices.push_back(v + shift_second);
+  const int offset = static_cast<int>(makeBox({0.2, 0.1, 0.1}).vertices.size());
+  for (auto t : second.triangles)
+    mesh.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  X.translation() << 0.3, -0.2, 0.5;
+  auto inBox = [](const Eigen::Vector3d& p, const Eigen::Vector3d& centre,
+                  const Eigen::Vector3d& half, double& nearest_face) {
+    const Eigen::Vector3d d = ((p - centre).cwiseAbs() - half).cwiseAbs();
+    nearest_face = std::min(nearest_face, d.minCoeff());
+    return ((p - centre).cwiseAbs().array() < half.array()).all();
+  };
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> ux(-0.2, 0.4), uy(-0.25, 0.3), uz(-0.1, 0.1);
+  int inside = 0, outside = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const Eigen::Vector3d p(ux(rng), uy(rng), uz(rng));  // in the mesh frame
+    double face = 1;
+    const bool expected = inBox(p, Eigen::Vector3d::Zero(), {0.1, 0.05, 0.05}, face) |
+                          inBox(p, shift_second, {0.05, 0.15, 0.025}, face);
+    if (face < 1e-6) continue;
+    EXPECT_EQ(detail::exactPointInMesh(X * p, mesh, X), expected) << p.transpose();
+    (expected ? inside : outside)++;
+  }
+  EXPECT_GT(inside, 100);
+  EXPECT_GT(outside, 1000);
+}
+
 TEST(CollisionEngine, TheLinkGeometryCacheNeverServesAnotherModelsGeometry) {
   // Same robot name, same link names, same mesh pose: only the mesh differs (by 1e-12 m in one
   // vertex, then by size). Each build must carry its own model's mesh.

@@ -170,6 +170,15 @@ ExactDistanceDecision exactDistanceBelow(const TriangleMesh& a, const Eigen::Iso
 bool exactPointInMesh(const Eigen::Vector3d& p_W, const TriangleMesh& mesh,
                       const Eigen::Isometry3d& X_WM) {
   const auto v = posed(mesh, X_WM);
+  // Outside the posed vertices' bounding box (double comparisons of the very coordinates the
+  // predicates below read, so exact): neither inside nor on the surface.
+  if (v.empty()) return false;  // no surface, no inside (as the parity of no crossing)
+  Eigen::Vector3d lo = v.front(), hi = v.front();
+  for (const Eigen::Vector3d& x : v) {
+    lo = lo.cwiseMin(x);
+    hi = hi.cwiseMax(x);
+  }
+  if ((p_W.array() < lo.array()).any() || (p_W.array() > hi.array()).any()) return false;
   const K::Point_3 p = pt(p_W);
   // Directions with irrational-looking components make grazing hits unlikely; on a grazing
   // hit (the ray meets an edge or vertex) the next direction is tried.
@@ -185,7 +194,17 @@ bool exactPointInMesh(const Eigen::Vector3d& p_W, const TriangleMesh& mesh,
     int crossings = 0;
     bool grazing = false;
     for (const auto& t : mesh.triangles) {
-      const K::Triangle_3 kt = ktri(tri(v, t));
+      // A triangle whose corners all lie strictly behind p along an axis on which the ray
+      // advances (or ahead of it where the ray recedes) can neither hold p nor meet the ray:
+      // skipped by exact comparisons, without the predicates.
+      const Triangle3 corners = tri(v, t);
+      bool behind = false;
+      for (int k = 0; k < 3 && !behind; ++k) {
+        const double c0 = corners[0][k], c1 = corners[1][k], c2 = corners[2][k], pk = p_W[k];
+        behind = d[k] > 0 ? (c0 < pk && c1 < pk && c2 < pk) : (c0 > pk && c1 > pk && c2 > pk);
+      }
+      if (behind) continue;
+      const K::Triangle_3 kt = ktri(corners);
       if (kt.is_degenerate()) continue;
       if (kt.has_on(p)) return true;  // on the surface
       if (!CGAL::do_intersect(ray, kt)) continue;
