@@ -277,6 +277,36 @@ TEST(CollisionEngine, TheLinkGeometryCacheNeverServesAnotherModelsGeometry) {
 
 // ---- certification --------------------------------------------------------------------------
 
+TEST(RangeExtrema, AgreesWithThePiecewiseExtremaOnRandomIntervals) {
+  // Random cubic and quartic pieces (with sign changes of the derivative inside them) and
+  // random intervals, some reaching outside the knots or lying inside one piece: the cached
+  // critical points give the extrema that PiecewisePolynomial::extrema() solves for.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> c(-1, 1), len(0.05, 0.4);
+  for (int f = 0; f < 20; ++f) {
+    std::vector<double> knots{0.3};
+    std::vector<Polynomial> pieces;
+    for (int i = 0; i < 12; ++i) {
+      knots.push_back(knots.back() + len(rng));
+      std::vector<double> a(static_cast<std::size_t>(f % 2 == 0 ? 4 : 5));
+      for (double& x : a) x = 20 * c(rng);
+      pieces.emplace_back(a);
+    }
+    const PiecewisePolynomial pp(knots, pieces);
+    const detail::RangeExtrema range(pp);
+    std::uniform_real_distribution<double> t(knots.front() - 0.2, knots.back() + 0.2);
+    for (int k = 0; k < 200; ++k) {
+      double ta = t(rng), tb = k % 3 == 0 ? ta + 0.01 * len(rng) : t(rng);
+      if (ta > tb) std::swap(ta, tb);
+      const Extrema e = pp.extrema(ta, tb);
+      const auto [mn, mx] = range(ta, tb);
+      const double scale = 1 + std::max(std::abs(e.min), std::abs(e.max));
+      EXPECT_NEAR(mn, e.min, 1e-12 * scale) << f << " " << ta << " " << tb;
+      EXPECT_NEAR(mx, e.max, 1e-12 * scale) << f << " " << ta << " " << tb;
+    }
+  }
+}
+
 TEST(Certification, TunnellingThroughThinWallIsFound) {
   // A 2 cm cube moves 1 m along x in 10 ms; a 1 mm wall at x = 0.5 lies between its start and
   // end. Samples at the plan's ends are both clear; the certified check must find the crossing.

@@ -306,6 +306,46 @@ ObstacleProximity obstacleProximity(const CollisionModel& cm, const VerifyOption
       };
 }
 
+RangeExtrema::RangeExtrema(const PiecewisePolynomial& f) : f_(&f), whole_(f.pieceExtrema()) {
+  const std::vector<double>& knots = f.knots();
+  critical_.resize(f.numPieces());
+  for (std::size_t i = 0; i < f.numPieces(); ++i) {
+    const Polynomial& p = f.pieces()[i];
+    if (p.degree() >= 2) critical_[i] = p.derivative(1).realRoots(0.0, knots[i + 1] - knots[i]);
+  }
+}
+
+std::pair<double, double> RangeExtrema::operator()(double ta, double tb) const {
+  const std::vector<double>& knots = f_->knots();
+  const double lo = std::clamp(ta, knots.front(), knots.back());
+  const double hi = std::clamp(tb, knots.front(), knots.back());
+  double mn = kInf, mx = -kInf;
+  const std::size_t i0 = static_cast<std::size_t>(
+      std::lower_bound(knots.begin() + 1, knots.end(), lo) - (knots.begin() + 1));
+  for (std::size_t i = i0; i < whole_.size() && knots[i] <= hi; ++i) {
+    const double a = std::max(lo, knots[i]), b = std::min(hi, knots[i + 1]);
+    if (a > b) continue;
+    if (a == knots[i] && b == knots[i + 1]) {
+      mn = std::min(mn, whole_[i].min);
+      mx = std::max(mx, whole_[i].max);
+      continue;
+    }
+    const Polynomial& p = f_->pieces()[i];
+    const double la = a - knots[i], lb = b - knots[i];
+    for (const double v : {p.value(la), p.value(lb)}) {
+      mn = std::min(mn, v);
+      mx = std::max(mx, v);
+    }
+    for (const double c : critical_[i]) {
+      if (!(c > la && c < lb)) continue;
+      const double v = p.value(c);
+      mn = std::min(mn, v);
+      mx = std::max(mx, v);
+    }
+  }
+  return {mn, mx};
+}
+
 std::vector<PairSpec> collisionPairs(const Plan& plan, const RobotModel& model,
                                      const RobotProfile& profile, const CollisionModel& cm,
                                      const VerifyOptions& options) {
@@ -381,24 +421,6 @@ std::vector<Violation> mergeStretches(std::vector<Violation> instants, double ga
   }
   return out;
 }
-
-/** Minimum and maximum of a piecewise polynomial over [ta, tb], as
- *  PiecewisePolynomial::extrema() gives them, with each whole piece's extrema computed once:
- *  only the (at most two) pieces cut by the interval's ends are solved again. */
-class RangeExtrema {
- public:
-  explicit RangeExtrema(const PiecewisePolynomial& f) : f_(&f), whole_(f.pieceExtrema()) {}
-
-  /** (min, max) over [ta, tb] ∩ [start, end]. */
-  std::pair<double, double> operator()(double ta, double tb) const {
-    const Extrema e = f_->extrema(ta, tb, whole_);
-    return {e.min, e.max};
-  }
-
- private:
-  const PiecewisePolynomial* f_;
-  std::vector<Extrema> whole_;
-};
 
 class Certifier {
  public:

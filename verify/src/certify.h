@@ -60,6 +60,28 @@ struct CertificationResult {
   std::vector<std::vector<std::pair<double, double>>> certified;
 };
 
+/** Minimum and maximum of a piecewise polynomial over [ta, tb] ∩ [start, end] (held outside,
+ *  as PiecewisePolynomial::extrema()), for the motion bounds, which ask it at every bisection
+ *  node: each whole piece's extrema and the real roots of each piece's derivative over the
+ *  whole piece are computed once; a piece cut by the interval's ends is then bounded by its
+ *  values at the cut ends and at those of its critical points that lie between them, with no
+ *  root finding per call. (They are the roots of the derivative in the cut range, as
+ *  PiecewisePolynomial::extrema() would find them there, up to where inside the rounding of
+ *  the root a bisection stops; the value at a critical point is flat to first order, so that
+ *  moves it by far less than the certification's guards.) The function is referenced. */
+class RangeExtrema {
+ public:
+  explicit RangeExtrema(const PiecewisePolynomial& f);
+
+  /** (min, max) over [ta, tb] ∩ [start, end]; ta <= tb. */
+  std::pair<double, double> operator()(double ta, double tb) const;
+
+ private:
+  const PiecewisePolynomial* f_;
+  std::vector<Extrema> whole_;
+  std::vector<std::vector<double>> critical_;  ///< per piece, in its local time
+};
+
 /** Certifies the pairs; `time_stages` fills the wall times of CertificationResult::stats (the
  *  counts are always filled). `skip_futile_queries` (verify()'s default) skips, at a node wider
  *  than the sample period, the hull and mesh queries when they cannot certify it (an upper
