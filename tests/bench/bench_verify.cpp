@@ -373,6 +373,8 @@ void BM_VerifyStages(benchmark::State& state) {
     state.counters["n_sphere_ok"] = static_cast<double>(s.sphere_certified);
     state.counters["n_hull"] = static_cast<double>(s.hull_queries);
     state.counters["n_hull_ok"] = static_cast<double>(s.hull_certified);
+    state.counters["n_warm"] = static_cast<double>(s.hull_warm);
+    state.counters["n_warm_ok"] = static_cast<double>(s.hull_warm_certified);
     state.counters["n_mesh"] = static_cast<double>(s.mesh_queries);
     state.counters["n_mesh_ok"] = static_cast<double>(s.mesh_certified);
     state.counters["n_floor"] = static_cast<double>(s.floor_queries);

@@ -152,6 +152,14 @@ Eigen::Vector3d supportVertex(const BodyGeometry& g, const Eigen::Isometry3d& X,
 
 namespace {
 
+/** A lower bound of the distance between the bodies' hulls for any unit u: the gap
+ *  min_b u.b - max_a u.a of their hull vertices along u, less a rounding allowance (negative
+ *  when the projections overlap). */
+double axisGap(const BodyGeometry& a, const Eigen::Isometry3d& X_WA, const BodyGeometry& b,
+               const Eigen::Isometry3d& X_WB, const Eigen::Vector3d& u) {
+  return u.dot(supportVertex(b, X_WB, -u)) - u.dot(supportVertex(a, X_WA, u)) - kAxisGuard;
+}
+
 /** FCL's GJK (libccd) on the hulls and the separating-axis gap along the direction between its
  *  nearest points: `lower` is -1 when a body has no hull, 0 when they overlap or GJK fails. */
 struct HullGap {
@@ -185,8 +193,7 @@ HullGap hullGap(const BodyGeometry& a, const Eigen::Isometry3d& X_WA, const Body
   const double n = u.norm();
   if (!std::isfinite(n) || !(n > 0)) return out;
   u /= n;
-  const double gap = u.dot(supportVertex(b, X_WB, -u)) - u.dot(supportVertex(a, X_WA, u));
-  out.lower = std::max(0.0, gap - kAxisGuard);
+  out.lower = std::max(0.0, axisGap(a, X_WA, b, X_WB, u));
   return out;
 }
 
@@ -438,6 +445,7 @@ class Certifier {
         witness_(pairs.size(), {0, 0}),
         certified_(pairs.size()),
         relative_(pairs.size()),
+        hull_direction_(pairs.size(), Eigen::Vector3d::Zero()),
         hull_gap_(pairs.size(), kInf),
         closest_hull_(pairs.size(), {0.0, kInf}),
         pose_(plan, model, map) {
@@ -812,11 +820,33 @@ class Certifier {
         // (meshDistanceFcl throws then), leaves the pair undecided on this node.
         double dh = 0;
         try {
+          Eigen::Vector3d& u = hull_direction_[static_cast<std::size_t>(p)];
+          if (u.squaredNorm() > 0) {
+            // The gap along the direction of the pair's last GJK query is a lower bound too
+            // (any direction gives one), and the poses of the next nodes are close to that
+            // query's: most nodes are certified by it without GJK.
+            double gap = 0;
+            {
+              ScopedTimer timer(stats_.hull_s, time_stages_);
+              ++stats_.hull_warm;
+              ++queries_;
+              gap = axisGap(A, X_A, *B, X_B, u);
+            }
+            if (gap > need) {
+              ++stats_.hull_warm_certified;
+              if (active && gap < closest_hull_[static_cast<std::size_t>(p)].second)
+                closest_hull_[static_cast<std::size_t>(p)] = {tm, gap};
+              certify(gap);
+              continue;
+            }
+          }
           {
             ScopedTimer timer(stats_.hull_s, time_stages_);
             ++stats_.hull_queries;
             ++queries_;
-            dh = hullDistanceLowerBound(A, X_A, *B, X_B);
+            const HullGap h = hullGap(A, X_A, *B, X_B);
+            dh = h.lower;
+            if (dh > 0) u = (h.p_WB - h.p_WA).normalized();
           }
           if (active && dh >= 0 && dh < closest_hull_[static_cast<std::size_t>(p)].second)
             closest_hull_[static_cast<std::size_t>(p)] = {tm, dh};
@@ -952,6 +982,9 @@ class Certifier {
   std::vector<std::pair<int, int>> witness_;  ///< per pair: a mesh vertex of A and of B
   std::vector<std::vector<std::pair<double, double>>> certified_;  ///< obstacle pairs' intervals
   std::vector<std::vector<std::pair<int, double>>> relative_;      ///< self pairs: relativeJoints()
+  /** Per pair: the unit direction between the hulls' nearest points at its last GJK query with
+   *  separated hulls; zero before. */
+  std::vector<Eigen::Vector3d> hull_direction_;
   /** Per pair: the largest (mesh − hull distance) seen so far, m; infinite before the first. */
   std::vector<double> hull_gap_;
   /** Per pair: the queried instant of its smallest hull distance, and that distance (m). */
@@ -1041,6 +1074,8 @@ CertificationResult certifyCollisions(const Plan& plan, const RobotModel& model,
     s.exact_queries += t.exact_queries;
     s.futile_skipped += t.futile_skipped;
     s.hull_measured += t.hull_measured;
+    s.hull_warm += t.hull_warm;
+    s.hull_warm_certified += t.hull_warm_certified;
     s.fk_s += t.fk_s;
     s.motion_s += t.motion_s;
     s.hull_s += t.hull_s;

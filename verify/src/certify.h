@@ -35,7 +35,10 @@ struct CertifyStats {
   std::size_t nodes = 0;        ///< bisection nodes (one FK and one motion bound each)
   std::size_t pair_visits = 0;  ///< (node, pair) visits
   std::size_t sphere_certified = 0;
-  std::size_t hull_queries = 0, hull_certified = 0;
+  std::size_t hull_queries = 0, hull_certified = 0;  ///< GJK on the hulls
+  /** Separating-axis gaps along a pair's last GJK direction (tried before GJK), and how many
+   *  of them certified their node. */
+  std::size_t hull_warm = 0, hull_warm_certified = 0;
   std::size_t mesh_queries = 0, mesh_certified = 0;
   std::size_t floor_queries = 0, floor_certified = 0;
   std::size_t containment_tests = 0, exact_queries = 0;
@@ -83,7 +86,10 @@ class RangeExtrema {
 };
 
 /** Certifies the pairs; `time_stages` fills the wall times of CertificationResult::stats (the
- *  counts are always filled). `skip_futile_queries` (verify()'s default) skips, at a node wider
+ *  counts are always filled). Per node and pair the lower bounds are tried cheapest first:
+ *  bounding spheres; the hulls' separating-axis gap along the direction of the pair's last GJK
+ *  query (a bound for any direction); GJK on the hulls and the gap along its direction; the
+ *  FCL mesh distance. `skip_futile_queries` (verify()'s default) skips, at a node wider
  *  than the sample period, the hull and mesh queries when they cannot certify it (an upper
  *  bound of the mesh distance, two posed mesh vertices, is within the requirement), and the
  *  mesh query alone when it most likely would not (the pair's largest mesh-minus-hull gap so
