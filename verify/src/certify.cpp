@@ -313,12 +313,31 @@ ObstacleProximity obstacleProximity(const CollisionModel& cm, const VerifyOption
       };
 }
 
-RangeExtrema::RangeExtrema(const PiecewisePolynomial& f) : f_(&f), whole_(f.pieceExtrema()) {
+RangeExtrema::RangeExtrema(const PiecewisePolynomial& f)
+    : RangeExtrema(f, PieceCriticalPoints(f)) {}
+
+RangeExtrema::RangeExtrema(const PiecewisePolynomial& f, PieceCriticalPoints critical)
+    : f_(&f), critical_(std::move(critical)) {
+  if (critical_.numPieces() != f.numPieces())
+    throw std::invalid_argument("RangeExtrema(): critical points of " +
+                                std::to_string(critical_.numPieces()) + " pieces for " +
+                                std::to_string(f.numPieces()));
+  // Over a whole piece: the values at its ends and at its critical points, the candidates of
+  // Polynomial::extrema() on it.
   const std::vector<double>& knots = f.knots();
-  critical_.resize(f.numPieces());
+  whole_.reserve(f.numPieces());
   for (std::size_t i = 0; i < f.numPieces(); ++i) {
     const Polynomial& p = f.pieces()[i];
-    if (p.degree() >= 2) critical_[i] = p.derivative(1).realRoots(0.0, knots[i + 1] - knots[i]);
+    double mn = p.value(0.0), mx = mn;
+    const double end = p.value(knots[i + 1] - knots[i]);
+    mn = std::min(mn, end);
+    mx = std::max(mx, end);
+    for (const double* c = critical_.begin(i); c != critical_.end(i); ++c) {
+      const double v = p.value(*c);
+      mn = std::min(mn, v);
+      mx = std::max(mx, v);
+    }
+    whole_.emplace_back(mn, mx);
   }
 }
 
@@ -333,8 +352,8 @@ std::pair<double, double> RangeExtrema::operator()(double ta, double tb) const {
     const double a = std::max(lo, knots[i]), b = std::min(hi, knots[i + 1]);
     if (a > b) continue;
     if (a == knots[i] && b == knots[i + 1]) {
-      mn = std::min(mn, whole_[i].min);
-      mx = std::max(mx, whole_[i].max);
+      mn = std::min(mn, whole_[i].first);
+      mx = std::max(mx, whole_[i].second);
       continue;
     }
     const Polynomial& p = f_->pieces()[i];
@@ -343,9 +362,9 @@ std::pair<double, double> RangeExtrema::operator()(double ta, double tb) const {
       mn = std::min(mn, v);
       mx = std::max(mx, v);
     }
-    for (const double c : critical_[i]) {
-      if (!(c > la && c < lb)) continue;
-      const double v = p.value(c);
+    for (const double* c = critical_.begin(i); c != critical_.end(i); ++c) {
+      if (!(*c > la && *c < lb)) continue;
+      const double v = p.value(*c);
       mn = std::min(mn, v);
       mx = std::max(mx, v);
     }
@@ -433,7 +452,8 @@ class Certifier {
  public:
   Certifier(const Plan& plan, const RobotModel& model, const CollisionModel& cm,
             const PlanModelMap& map, const std::vector<PairSpec>& pairs, const VerifyOptions& opt,
-            bool time_stages, bool skip_futile)
+            bool time_stages, bool skip_futile,
+            const std::vector<PieceCriticalPoints>* joint_critical)
       : plan_(plan),
         model_(model),
         cm_(cm),
@@ -449,8 +469,13 @@ class Certifier {
         hull_gap_(pairs.size(), kInf),
         closest_hull_(pairs.size(), {0.0, kInf}),
         pose_(plan, model, map) {
+    if (joint_critical && joint_critical->size() != plan.jointNames().size())
+      throw std::invalid_argument("certifyCollisions(): critical points of " +
+                                  std::to_string(joint_critical->size()) + " joints for " +
+                                  std::to_string(plan.jointNames().size()) + " plan joints");
     for (std::size_t i = 0; i < plan.jointNames().size(); ++i)
-      joint_range_.emplace_back(plan.joint(i));
+      joint_range_.push_back(joint_critical ? RangeExtrema(plan.joint(i), (*joint_critical)[i])
+                                            : RangeExtrema(plan.joint(i)));
     for (int c = 0; c < 3; ++c) base_range_.emplace_back(plan.basePosition(c));
     acc_.resize(pairs.size());
     for (std::size_t p = 0; p < pairs.size(); ++p)
@@ -1007,11 +1032,13 @@ CertificationResult certifyCollisions(const Plan& plan, const RobotModel& model,
                                       const CollisionModel& cm, const PlanModelMap& map,
                                       const std::vector<PairSpec>& pairs,
                                       const VerifyOptions& options, bool time_stages,
-                                      bool skip_futile_queries) {
+                                      bool skip_futile_queries,
+                                      const std::vector<PieceCriticalPoints>* joint_critical) {
   const std::size_t threads =
       std::min<std::size_t>(static_cast<std::size_t>(std::max(options.threads, 1)), pairs.size());
   if (threads <= 1) {
-    Certifier c(plan, model, cm, map, pairs, options, time_stages, skip_futile_queries);
+    Certifier c(plan, model, cm, map, pairs, options, time_stages, skip_futile_queries,
+                joint_critical);
     return c.run();
   }
   // Threads: the pairs are dealt round-robin to the workers, each certifies its share over the
@@ -1029,7 +1056,8 @@ CertificationResult certifyCollisions(const Plan& plan, const RobotModel& model,
   for (std::size_t k = 0; k < threads; ++k)
     workers.emplace_back([&, k] {
       try {
-        Certifier c(plan, model, cm, map, share[k], options, time_stages, skip_futile_queries);
+        Certifier c(plan, model, cm, map, share[k], options, time_stages, skip_futile_queries,
+                    joint_critical);
         part[k] = c.run();
       } catch (...) {
         error[k] = std::current_exception();

@@ -75,22 +75,26 @@ struct CertificationResult {
 class RangeExtrema {
  public:
   explicit RangeExtrema(const PiecewisePolynomial& f);
+  /** With f's critical points given (PieceCriticalPoints(f)). @throws std::invalid_argument
+   *  when their piece count is not f's. */
+  RangeExtrema(const PiecewisePolynomial& f, PieceCriticalPoints critical);
 
   /** (min, max) over [ta, tb] ∩ [start, end]; ta <= tb. */
   std::pair<double, double> operator()(double ta, double tb) const;
 
  private:
   const PiecewisePolynomial* f_;
-  std::vector<Extrema> whole_;
-  std::vector<std::vector<double>> critical_;  ///< per piece, in its local time
+  PieceCriticalPoints critical_;
+  std::vector<std::pair<double, double>> whole_;  ///< per piece: (min, max) over all of it
 };
 
 /** Certifies the pairs; `time_stages` fills the wall times of CertificationResult::stats (the
  *  counts are always filled). Per node and pair the lower bounds are tried cheapest first:
  *  bounding spheres; the hulls' separating-axis gap along the direction of the pair's last GJK
  *  query (a bound for any direction); GJK on the hulls and the gap along its direction; the
- *  FCL mesh distance. `skip_futile_queries` (verify()'s default) skips, at a node wider
- *  than the sample period, the hull and mesh queries when they cannot certify it (an upper
+ *  FCL mesh distance. `joint_critical`, when given, is jointCriticalPoints() of the plan (else
+ *  it is found here, once per thread). `skip_futile_queries` (verify()'s default) skips, at a node
+ * wider than the sample period, the hull and mesh queries when they cannot certify it (an upper
  *  bound of the mesh distance, two posed mesh vertices, is within the requirement), and the
  *  mesh query alone when it most likely would not (the pair's largest mesh-minus-hull gap so
  *  far leaves the hull distance short, or the pair has had no mesh query yet). A skipped node
@@ -100,11 +104,11 @@ class RangeExtrema {
  *  fewer, so min_distance (the certified lower bound when no instant was queried), t_min, the
  *  clearance profile, query counts and violation instants come from fewer instants (a
  *  violation stretch is still found by the nodes of sample-period width that cover it). */
-CertificationResult certifyCollisions(const Plan& plan, const RobotModel& model,
-                                      const CollisionModel& cm, const PlanModelMap& map,
-                                      const std::vector<PairSpec>& pairs,
-                                      const VerifyOptions& options, bool time_stages = false,
-                                      bool skip_futile_queries = true);
+CertificationResult certifyCollisions(
+    const Plan& plan, const RobotModel& model, const CollisionModel& cm, const PlanModelMap& map,
+    const std::vector<PairSpec>& pairs, const VerifyOptions& options, bool time_stages = false,
+    bool skip_futile_queries = true,
+    const std::vector<PieceCriticalPoints>* joint_critical = nullptr);
 
 /** Mesh distance between two bodies at given poses by FCL (BVH), with witness points recomputed
  *  on the closest triangle pair; distance 0 when the surfaces meet. */

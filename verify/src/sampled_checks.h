@@ -123,6 +123,28 @@ struct Stretch {
 std::vector<Stretch> violatingStretches(const std::vector<double>& t,
                                         const std::vector<double>& excess);
 
+/** The critical points of each piece of a piecewise polynomial: the real roots of the piece's
+ *  derivative over the whole piece (Polynomial::realRoots() of derivative(1) on [0, t_{i+1} -
+ *  t_i]), in the piece's local time, ascending; none for a piece of degree < 2. Found once per
+ *  verify() for every plan joint and read by the joint limit check and by the certification's
+ *  motion bounds (which would otherwise each solve them again). */
+class PieceCriticalPoints {
+ public:
+  PieceCriticalPoints() = default;
+  explicit PieceCriticalPoints(const PiecewisePolynomial& f);
+  std::size_t numPieces() const { return offset_.empty() ? 0 : offset_.size() - 1; }
+  /** Piece i's critical points: [begin(i), end(i)). No index check. */
+  const double* begin(std::size_t i) const { return roots_.data() + offset_[i]; }
+  const double* end(std::size_t i) const { return roots_.data() + offset_[i + 1]; }
+
+ private:
+  std::vector<double> roots_;
+  std::vector<std::size_t> offset_;
+};
+
+/** PieceCriticalPoints of every plan joint, in plan order. */
+std::vector<PieceCriticalPoints> jointCriticalPoints(const Plan& plan);
+
 /** Joint position limits (at samples and at every extremum of every joint's cubic pieces) and
  *  velocity limits (joints with limits.velocity > 0 only; at samples and at the extrema of the
  *  quadratic velocity pieces). Appends a Violation per joint and contiguous violating stretch
@@ -131,6 +153,12 @@ std::vector<Stretch> violatingStretches(const std::vector<double>& t,
  *  the limit and the stretch's time span. Excesses up to kLimitSlack are ignored. */
 void checkJointLimits(const Plan& plan, const RobotModel& model, const PlanModelMap& map,
                       const VerifyOptions& options, VerificationReport& report);
+
+/** Same, with the joints' critical points given (jointCriticalPoints() of the plan).
+ *  @throws std::invalid_argument when there is not one entry per plan joint. */
+void checkJointLimits(const Plan& plan, const RobotModel& model, const PlanModelMap& map,
+                      const VerifyOptions& options, VerificationReport& report,
+                      const std::vector<PieceCriticalPoints>& joint_critical);
 
 /** The supporting soles' rectangles (x in [-heel_length, toe_length], y in ±sole_width/2 of the
  *  sole frame S = foot link pose * X_FS) for a support state, as world (x, y) corners, m:

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 #include <utility>
 
 namespace clearstep::detail {
@@ -27,7 +28,8 @@ struct Candidate {
 /** Values of f at every knot and at every critical point of every piece (the real roots of the
  *  piece's derivative), sorted by time. `extrema` counts them. On each piece the largest and
  *  smallest values lie among these, so no sample inside the knots goes beyond them. */
-std::vector<Candidate> criticalCandidates(const PiecewisePolynomial& f, std::size_t& extrema) {
+std::vector<Candidate> criticalCandidates(const PiecewisePolynomial& f,
+                                          const PieceCriticalPoints& cp, std::size_t& extrema) {
   const std::vector<double>& knots = f.knots();
   std::vector<Candidate> critical;
   std::size_t most = 0;  // 2 knots and at most degree - 1 critical points per piece
@@ -40,10 +42,8 @@ std::vector<Candidate> criticalCandidates(const PiecewisePolynomial& f, std::siz
     critical.push_back({knots[k], p.value(0.0)});
     critical.push_back({knots[k + 1], p.value(h)});
     extrema += 2;
-    const Polynomial dp = p.derivative(1);
-    if (dp.isZero()) continue;
-    for (double tau : dp.realRoots(0.0, h)) {
-      critical.push_back({knots[k] + tau, p.value(tau)});
+    for (const double* tau = cp.begin(k); tau != cp.end(k); ++tau) {
+      critical.push_back({knots[k] + *tau, p.value(*tau)});
       ++extrema;
     }
   }
@@ -113,11 +113,11 @@ void appendStretches(const std::vector<Candidate>& c, const std::vector<double>&
  *  evaluated only when some critical candidate's excess exceeds kClearOfLimit or a sample lies
  *  outside the knots; otherwise no sample can be a violation and the result is the same. */
 template <class Excess>
-void checkFunction(const PiecewisePolynomial& f, const std::vector<double>& samples,
-                   std::size_t& extrema, Excess excess_of, CheckKind kind, const std::string& joint,
-                   const std::string& unit, const std::string& limit_text,
-                   VerificationReport& report) {
-  const std::vector<Candidate> critical = criticalCandidates(f, extrema);
+void checkFunction(const PiecewisePolynomial& f, const PieceCriticalPoints& cp,
+                   const std::vector<double>& samples, std::size_t& extrema, Excess excess_of,
+                   CheckKind kind, const std::string& joint, const std::string& unit,
+                   const std::string& limit_text, VerificationReport& report) {
+  const std::vector<Candidate> critical = criticalCandidates(f, cp, extrema);
   const bool inside = samples.empty() ||
                       (samples.front() >= f.knots().front() && samples.back() <= f.knots().back());
   if (inside && std::all_of(critical.begin(), critical.end(), [&](const Candidate& c) {
@@ -132,8 +132,39 @@ void checkFunction(const PiecewisePolynomial& f, const std::vector<double>& samp
 
 }  // namespace
 
+PieceCriticalPoints::PieceCriticalPoints(const PiecewisePolynomial& f) {
+  const std::vector<double>& knots = f.knots();
+  offset_.reserve(f.numPieces() + 1);
+  offset_.push_back(0);
+  for (std::size_t i = 0; i < f.numPieces(); ++i) {
+    const Polynomial& p = f.pieces()[i];
+    if (p.degree() >= 2) {
+      const std::vector<double> r = p.derivative(1).realRoots(0.0, knots[i + 1] - knots[i]);
+      roots_.insert(roots_.end(), r.begin(), r.end());
+    }
+    offset_.push_back(roots_.size());
+  }
+}
+
+std::vector<PieceCriticalPoints> jointCriticalPoints(const Plan& plan) {
+  std::vector<PieceCriticalPoints> out;
+  out.reserve(plan.jointNames().size());
+  for (std::size_t i = 0; i < plan.jointNames().size(); ++i) out.emplace_back(plan.joint(i));
+  return out;
+}
+
 void checkJointLimits(const Plan& plan, const RobotModel& model, const PlanModelMap& map,
                       const VerifyOptions& options, VerificationReport& report) {
+  checkJointLimits(plan, model, map, options, report, jointCriticalPoints(plan));
+}
+
+void checkJointLimits(const Plan& plan, const RobotModel& model, const PlanModelMap& map,
+                      const VerifyOptions& options, VerificationReport& report,
+                      const std::vector<PieceCriticalPoints>& joint_critical) {
+  if (joint_critical.size() != map.q_of_plan_joint.size())
+    throw std::invalid_argument("checkJointLimits(): critical points of " +
+                                std::to_string(joint_critical.size()) + " joints for " +
+                                std::to_string(map.q_of_plan_joint.size()) + " plan joints");
   const std::vector<double> samples = sampleTimes(plan, options.sample_period_s);
   report.samples = samples.size();
   std::size_t position_joints = 0, velocity_joints = 0, position_extrema = 0, velocity_extrema = 0;
@@ -145,15 +176,16 @@ void checkJointLimits(const Plan& plan, const RobotModel& model, const PlanModel
     if (lim.has_position_limits) {
       ++position_joints;
       checkFunction(
-          plan.joint(i), samples, position_extrema,
+          plan.joint(i), joint_critical[i], samples, position_extrema,
           [&](double v) { return std::max(v - lim.upper, lim.lower - v); },
           CheckKind::JointPosition, joint.name, prismatic ? "m" : "rad",
           "the limits [" + num(lim.lower) + ", " + num(lim.upper) + "]", report);
     }
     if (lim.velocity > 0) {
       ++velocity_joints;
+      const PiecewisePolynomial velocity = plan.joint(i).derivative(1);
       checkFunction(
-          plan.joint(i).derivative(1), samples, velocity_extrema,
+          velocity, PieceCriticalPoints(velocity), samples, velocity_extrema,
           [&](double v) { return std::abs(v) - lim.velocity; }, CheckKind::JointVelocity,
           joint.name, prismatic ? "m/s" : "rad/s", "the velocity limit " + num(lim.velocity),
           report);

@@ -192,8 +192,10 @@ VerificationReport verify(const Plan& plan, const RobotModel& model, const Robot
   const detail::CollisionModel cm = detail::buildCollisionModel(model, scene);
   const std::vector<detail::PairSpec> pairs =
       detail::collisionPairs(plan, model, profile, cm, options);
+  // Every joint's critical points, for the certification's motion bounds and the limit check.
+  const std::vector<detail::PieceCriticalPoints> joint_critical = detail::jointCriticalPoints(plan);
   detail::CertificationResult cert =
-      detail::certifyCollisions(plan, model, cm, map, pairs, options);
+      detail::certifyCollisions(plan, model, cm, map, pairs, options, false, true, &joint_critical);
   report.pairs = std::move(cert.pairs);
   report.violations = std::move(cert.violations);
   report.undecided = std::move(cert.undecided);
@@ -208,7 +210,7 @@ VerificationReport verify(const Plan& plan, const RobotModel& model, const Robot
   const std::vector<double> samples = detail::sampleTimes(plan, options.sample_period_s);
   report.samples = samples.size();
   if (options.check_limits) {
-    detail::checkJointLimits(plan, model, map, options, report);
+    detail::checkJointLimits(plan, model, map, options, report, joint_critical);
     report.sampled.push_back(
         "joint limits: at samples and at the extrema of the polynomial pieces");
   }
