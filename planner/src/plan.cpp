@@ -133,8 +133,13 @@ Plan::Plan(std::string robot, std::vector<std::string> joint_names,
         [](const PlanWaypoint& w, std::size_t j) { return w.v_WB[static_cast<Eigen::Index>(j)]; },
         c));
   for (std::size_t k = 0; k + 1 < waypoints_.size(); ++k) {
-    const double angle = waypoints_[k].R_WB.angularDistance(waypoints_[k + 1].R_WB);
-    angular_speed_.push_back(angle / (waypoints_[k + 1].t - waypoints_[k].t));
+    const PlanWaypoint &a = waypoints_[k], &b = waypoints_[k + 1];
+    const double angle = a.R_WB.angularDistance(b.R_WB);
+    angular_speed_.push_back(angle / (b.t - a.t));
+    Eigen::Quaterniond d = a.R_WB.conjugate() * b.R_WB;  // body-frame step
+    if (d.w() < 0) d.coeffs() = -d.coeffs();
+    const Eigen::AngleAxisd aa(d);
+    angular_velocity_.push_back(a.R_WB.toRotationMatrix() * (aa.axis() * aa.angle() / (b.t - a.t)));
   }
 }
 
@@ -178,22 +183,25 @@ void Plan::state(double t, PlanState& s) const {
     }
   }
   Eigen::Vector3d p;
-  for (int c = 0; c < 3; ++c) {
-    p[c] = base_[static_cast<std::size_t>(c)].value(t);
-    s.v_WB[c] = base_[static_cast<std::size_t>(c)].derivativeValue(t, 1);
+  for (std::size_t c = 0; c < 3; ++c) {
+    const auto e = static_cast<Eigen::Index>(c);
+    if (inside) {  // the base splines have the waypoint times as knots too
+      p[e] = base_[c].pieces()[k].value(t - a.t);
+      s.v_WB[e] = base_[c].pieces()[k].slope(t - a.t);
+    } else {
+      p[e] = base_[c].value(t);
+      s.v_WB[e] = 0.0;
+    }
   }
   const double u = std::clamp((t - a.t) / (b.t - a.t), 0.0, 1.0);
   const Eigen::Quaterniond R = a.R_WB.slerp(u, b.R_WB).normalized();
   s.X_WB = Eigen::Isometry3d::Identity();
   s.X_WB.linear() = R.toRotationMatrix();
   s.X_WB.translation() = p;
-  s.w_WB.setZero();
-  if (inside) {
-    Eigen::Quaterniond d = a.R_WB.conjugate() * b.R_WB;  // body-frame step
-    if (d.w() < 0) d.coeffs() = -d.coeffs();
-    const Eigen::AngleAxisd aa(d);
-    s.w_WB = a.R_WB.toRotationMatrix() * (aa.axis() * aa.angle() / (b.t - a.t));
-  }
+  if (inside)
+    s.w_WB = angular_velocity_[k];
+  else
+    s.w_WB.setZero();
   const SupportInterval& iv = support_[supportIndexAt(t)];
   s.support = iv.support;
   s.phase = iv.phase;

@@ -155,6 +155,9 @@ class Plan {
   std::vector<PiecewisePolynomial> joints_;
   std::vector<PiecewisePolynomial> base_;
   std::vector<double> angular_speed_;  ///< per waypoint interval, rad/s
+  /** Per waypoint interval: the base's angular velocity in W, rad/s (what state() reports
+   *  inside it; constant over the interval, the slerp's). */
+  std::vector<Eigen::Vector3d> angular_velocity_;
   std::size_t intervalIndex(double t) const;
 };
 
