@@ -491,6 +491,13 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
     S.min_mesh_clearance = std::numeric_limits<double>::infinity();
     S.min_knee_flexion = std::numeric_limits<double>::infinity();
     S.max_joint_speed_ratio = 0;
+    // (sample leg, its meshes' box lower bound) for the mesh minimum below.
+    struct Bounded {
+      double bound;
+      const detail::LegData* leg;
+      const detail::LegState* state;
+    };
+    std::vector<Bounded> by_bound;
     for (const detail::Sample& s : samples) {
       for (const auto& [leg, st] :
            {std::pair<const detail::LegData*, const detail::LegState*>{&front_leg, &s.front},
@@ -502,15 +509,24 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
               std::min(S.min_sagittal_clearance,
                        detail::legRectDistance(st->posed, bare, o.close_shank_gap));
         if (o.sagittal_meshes)
-          S.min_mesh_clearance = std::min(
-              S.min_mesh_clearance,
-              detail::legMeshRectDistance(*leg, st->posed.X_WM, bare, S.min_mesh_clearance));
+          by_bound.push_back({detail::legMeshRectLowerBound(*leg, st->posed.X_WM, bare), leg, st});
         S.min_knee_flexion = std::min(S.min_knee_flexion, st->q[detail::kKnee]);
         for (std::size_t k = 0; k < 6; ++k)
           if (leg->speed[k] > 0)
             S.max_joint_speed_ratio =
                 std::max(S.max_joint_speed_ratio, std::abs(st->qdot[k]) / leg->speed[k]);
       }
+    }
+    // The mesh minimum, exactly as a pass in sample order with the running minimum as cutoff
+    // would find it, with the samples taken closest bound first: once a bound reaches the
+    // minimum, no later sample can go below it (legMeshRectDistance() would skip all its meshes).
+    std::sort(by_bound.begin(), by_bound.end(),
+              [](const Bounded& a, const Bounded& b) { return a.bound < b.bound; });
+    for (const Bounded& b : by_bound) {
+      if (b.bound >= S.min_mesh_clearance) break;
+      S.min_mesh_clearance = std::min(
+          S.min_mesh_clearance,
+          detail::legMeshRectDistance(*b.leg, b.state->posed.X_WM, bare, S.min_mesh_clearance));
     }
     std::string notes;
     if (S.front_f3_moved || S.rear_f3_moved)

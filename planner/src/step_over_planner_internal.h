@@ -182,6 +182,11 @@ void poseLegMeshes(const LegData& leg, const std::vector<Eigen::Isometry3d>& X_W
  *  `part` (when given) receives the LegMesh::part of the closest mesh. */
 double legMeshRectDistance(const LegData& leg, const std::vector<Eigen::Isometry3d>& X_WM,
                            const Rect2& rect, double cutoff, std::string* part = nullptr);
+/** A lower bound of legMeshRectDistance() for any cutoff: the smallest distance of a mesh's
+ *  projected bounding box to the rectangle (the test by which legMeshRectDistance() skips a
+ *  mesh), m. */
+double legMeshRectLowerBound(const LegData& leg, const std::vector<Eigen::Isometry3d>& X_WM,
+                             const Rect2& rect);
 /** Lowest world z of the foot link's mesh vertices, m (inf when it has none); exact below
  *  `above` (by default everywhere). A mesh whose bounding box lies at or above `above` is not
  *  posed: its box's lowest corner stands in (a lower bound, >= above). */

@@ -253,6 +253,16 @@ double legMeshRectDistance(const LegData& leg, const std::vector<Eigen::Isometry
   return best;
 }
 
+double legMeshRectLowerBound(const LegData& leg, const std::vector<Eigen::Isometry3d>& X_WM,
+                             const Rect2& rect) {
+  double low = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < leg.meshes.size(); ++i) {
+    const Box2 mb = projectedBox(X_WM[i], leg.meshes[i].box);
+    low = std::min(low, boxRectDistance(mb.x0, mb.x1, mb.z0, mb.z1, rect));
+  }
+  return low;
+}
+
 double legMeshLowestZ(const LegData& leg, const std::vector<Eigen::Isometry3d>& X_WM,
                       double above) {
   double low = std::numeric_limits<double>::infinity();
