@@ -89,4 +89,21 @@ TEST(LinkCollisionGeometry, TheCacheNeverServesAnotherModelsGeometry) {
   EXPECT_EQ((*first)[0].hull.vertices, (*again)[0].hull.vertices);
 }
 
+TEST(LinkCollisionGeometry, TheSameMeshObjectUnderAnotherPoseIsAnotherGeometry) {
+  // A model and its copy share their mesh objects: one geometry. The same mesh object under a
+  // shape pose moved by 1e-12 m must not be served the first model's geometry.
+  const RobotModel model = oneLink(makeBox({0.05, 0.05, 0.05}));
+  const RobotModel copy = model;
+  const auto g = linkCollisionGeometry(model);
+  EXPECT_EQ(g, linkCollisionGeometry(copy));
+  std::vector<Link> links = model.links();
+  links[0].collision[0].X_LG.translation().x() += 1e-12;
+  ASSERT_EQ(links[0].collision[0].mesh, model.links()[0].collision[0].mesh);
+  const RobotModel moved("one", links, {});
+  const auto h = linkCollisionGeometry(moved);
+  EXPECT_NE(g, h);
+  EXPECT_NE((*g)[0].mesh.vertices, (*h)[0].mesh.vertices);
+  EXPECT_EQ((*h)[0].mesh.vertices, buildLinkCollisionGeometry(moved)[0].mesh.vertices);
+}
+
 }  // namespace

@@ -21,7 +21,9 @@ struct LinkCollisionGeometry {
 
 /** Index = link index; links without collision geometry get empty meshes. The result is shared
  *  from a process-wide cache of the 4 most recently used geometries, keyed by
- *  collisionGeometryKey() (equal keys mean equal geometry: no hash that could collide).
+ *  collisionGeometryKey() (equal keys mean equal geometry: no hash that could collide), and
+ *  found first by the identity of the model's (immutable, shared) mesh objects, names and
+ *  shape poses, which the cache holds so that no other mesh can take their addresses.
  *  Thread-safe. */
 std::shared_ptr<const std::vector<LinkCollisionGeometry>> linkCollisionGeometry(
     const RobotModel& model);
