@@ -257,8 +257,6 @@ AnalyticLeg analyzeLeg(const RobotModel& model, int base, int foot) {
   return g;
 }
 
-double wrapAngle(double a) { return std::remainder(a, 2 * kPi); }
-
 /** Revolute angle representative (mod 2 pi) inside the limits when one exists. */
 double bestRepresentative(const Joint& j, double q) {
   q = wrapAngle(q);

@@ -92,7 +92,7 @@ bool fastLegIk(const LegData& leg, const Eigen::Isometry3d& X_BF, std::array<dou
     std::array<double, 6> c{};
     double excess = 0;
     for (std::size_t k = 0; k < 6; ++k) {
-      double v = std::remainder(g.s[k] * theta[k], 2 * kPi);
+      double v = wrapAngle(g.s[k] * theta[k]);
       if (g.revolute_limited[k]) {
         auto over = [&](double x) { return std::max({0.0, leg.lower[k] - x, x - leg.upper[k]}); };
         for (double alt : {v - 2 * kPi, v + 2 * kPi})

@@ -20,6 +20,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -31,6 +32,37 @@ namespace {
 using test::degToRad;
 using test::Hrp2LegOptions;
 using test::makeHrp2Legs;
+
+TEST(WrapAngle, EqualsRemainderByTwoPiBitForBit) {
+  // The shortcut inside [-pi, pi] and the library call outside give what std::remainder gives,
+  // to the bit (the sign of a zero included), at the edges and on random angles.
+  const double pi = 3.14159265358979323846;
+  std::vector<double> angles{0.0,
+                             -0.0,
+                             pi,
+                             -pi,
+                             std::nextafter(pi, 4.0),
+                             std::nextafter(-pi, -4.0),
+                             std::nextafter(pi, 0.0),
+                             3 * pi,
+                             -3 * pi,
+                             1e300,
+                             -1e-300,
+                             std::numeric_limits<double>::infinity()};
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-20, 20);
+  for (int i = 0; i < 2000; ++i) angles.push_back(u(rng));
+  for (double a : angles) {
+    const double want = std::remainder(a, 2 * pi), got = wrapAngle(a);
+    if (std::isnan(want)) {
+      EXPECT_TRUE(std::isnan(got)) << a;
+      continue;
+    }
+    EXPECT_EQ(std::signbit(got), std::signbit(want)) << a;
+    EXPECT_EQ(got, want) << a;
+  }
+  EXPECT_TRUE(std::isnan(wrapAngle(std::numeric_limits<double>::quiet_NaN())));
+}
 
 struct PoseError {
   double position = 0, orientation = 0;

@@ -9,10 +9,21 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
 namespace clearstep {
+
+/** std::remainder(a, 2 pi): the angle in [-pi, pi] equal to a modulo 2 pi (pi being the double
+ *  nearest it), NaN for NaN or infinite a. An angle already in [-pi, pi] is returned as it is
+ *  without the library call (remainder() gives a itself there: the quotient rounds to 0), as
+ *  most IK angles are. Inline for the IK's hot paths. */
+inline double wrapAngle(double a) {
+  constexpr double kPi = 3.14159265358979323846;
+  if (a >= -kPi && a <= kPi) return a;
+  return std::remainder(a, 2 * kPi);
+}
 
 /** A leg chain of a model: the moving joints from the waist (base link B) to the foot link F. */
 struct LegChain {
