@@ -343,28 +343,6 @@ PiecewisePolynomial PiecewisePolynomial::derivative(int k) const {
 }
 
 Extrema PiecewisePolynomial::extrema(double ta, double tb) const {
-  return extremaImpl(ta, tb, nullptr);
-}
-
-std::vector<Extrema> PiecewisePolynomial::pieceExtrema() const {
-  std::vector<Extrema> out;
-  out.reserve(pieces_.size());
-  for (std::size_t i = 0; i < pieces_.size(); ++i)
-    out.push_back(pieces_[i].extrema(0.0, knots_[i + 1] - knots_[i]));
-  return out;
-}
-
-Extrema PiecewisePolynomial::extrema(double ta, double tb,
-                                     const std::vector<Extrema>& whole) const {
-  if (whole.size() != pieces_.size())
-    throw std::invalid_argument("PiecewisePolynomial::extrema(): " + std::to_string(whole.size()) +
-                                " whole-piece extrema for " + std::to_string(pieces_.size()) +
-                                " pieces");
-  return extremaImpl(ta, tb, &whole);
-}
-
-Extrema PiecewisePolynomial::extremaImpl(double ta, double tb,
-                                         const std::vector<Extrema>* whole) const {
   checkInterval("PiecewisePolynomial::extrema", ta, tb);
   const double lo = std::clamp(ta, knots_.front(), knots_.back());
   const double hi = std::clamp(tb, knots_.front(), knots_.back());
@@ -378,9 +356,7 @@ Extrema PiecewisePolynomial::extremaImpl(double ta, double tb,
     const double a = std::max(lo, knots_[i]);
     const double b = std::min(hi, knots_[i + 1]);
     if (a > b) continue;
-    const Extrema pe = whole && a == knots_[i] && b == knots_[i + 1]
-                           ? (*whole)[i]
-                           : pieces_[i].extrema(a - knots_[i], b - knots_[i]);
+    const Extrema pe = pieces_[i].extrema(a - knots_[i], b - knots_[i]);
     const double t_min = std::clamp(pe.t_min + knots_[i], a, b);
     const double t_max = std::clamp(pe.t_max + knots_[i], a, b);
     if (first || pe.min < e.min || (pe.min == e.min && t_min < e.t_min)) {

@@ -369,37 +369,5 @@ TEST(PiecewisePolynomial, ExtremaBoundDenseSamples) {
   }
 }
 
-TEST(PiecewisePolynomial, ExtremaWithWholePieceExtremaEqualsPlainExtrema) {
-  // Differential: extrema(ta, tb, pieceExtrema()) must give exactly extrema(ta, tb), on
-  // intervals that cover pieces whole, cut them, start or end on knots, or lie in one piece.
-  std::mt19937 rng(23);
-  std::uniform_real_distribution<double> coef(-1.0, 1.0), gap(0.1, 1.0), u(0.0, 1.0);
-  for (int trial = 0; trial < 50; ++trial) {
-    std::vector<double> knots{coef(rng)};
-    std::vector<Polynomial> pieces;
-    for (int i = 0; i < 6; ++i) {
-      knots.push_back(knots.back() + gap(rng));
-      pieces.emplace_back(std::vector<double>{coef(rng), coef(rng), coef(rng), coef(rng)});
-    }
-    const PiecewisePolynomial f(knots, pieces);
-    const std::vector<Extrema> whole = f.pieceExtrema();
-    ASSERT_EQ(whole.size(), f.numPieces());
-    for (int k = 0; k < 40; ++k) {
-      double a = f.startTime() - 0.2 + (f.endTime() - f.startTime() + 0.4) * u(rng);
-      double b = f.startTime() - 0.2 + (f.endTime() - f.startTime() + 0.4) * u(rng);
-      if (k % 4 == 1) a = knots[static_cast<std::size_t>(k % 7)];
-      if (k % 4 == 2) b = knots[static_cast<std::size_t>((k + 3) % 7)];
-      if (a > b) std::swap(a, b);
-      const Extrema plain = f.extrema(a, b), cached = f.extrema(a, b, whole);
-      EXPECT_EQ(plain.min, cached.min) << "trial " << trial << " [" << a << ", " << b << "]";
-      EXPECT_EQ(plain.max, cached.max);
-      EXPECT_EQ(plain.t_min, cached.t_min);
-      EXPECT_EQ(plain.t_max, cached.t_max);
-    }
-  }
-  const PiecewisePolynomial f({0.0, 1.0, 2.0}, {Polynomial({0.0, 1.0}), Polynomial({1.0})});
-  EXPECT_THROW(f.extrema(0.0, 1.0, std::vector<Extrema>(1)), std::invalid_argument);
-}
-
 }  // namespace
 }  // namespace clearstep

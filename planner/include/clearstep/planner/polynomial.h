@@ -139,18 +139,7 @@ class PiecewisePolynomial {
    *  @throws std::invalid_argument when ta or tb is not finite or ta > tb. */
   Extrema extrema(double ta, double tb) const;
 
-  /** Each piece's extrema over its whole interval (in the piece's own variable, 0 at its start
-   *  knot), for callers that ask extrema() many times over the same function. */
-  std::vector<Extrema> pieceExtrema() const;
-
-  /** extrema(ta, tb), taking a piece that [ta, tb] covers whole from `whole` (as
-   *  pieceExtrema() gave it) instead of solving it again. @throws std::invalid_argument as
-   *  extrema(), or when `whole` does not have one entry per piece. */
-  Extrema extrema(double ta, double tb, const std::vector<Extrema>& whole) const;
-
  private:
-  Extrema extremaImpl(double ta, double tb, const std::vector<Extrema>* whole) const;
-
   std::vector<double> knots_;
   std::vector<Polynomial> pieces_;
 };
