@@ -75,13 +75,13 @@ void printVerifySummary(const VerificationReport& r, const Plan& plan, double se
   if (!r.undecided.empty()) printViolation(out, "undecided", r.undecided.front());
   std::vector<const PairResult*> closest;
   for (const PairResult& p : r.pairs) closest.push_back(&p);
-  // Measured pairs first (closest first), then those certified by bounds alone.
+  // Measured pairs first (closest first), then those with a lower bound only.
   std::sort(closest.begin(), closest.end(), [](const PairResult* a, const PairResult* b) {
     if ((a->queries == 0) != (b->queries == 0)) return a->queries != 0;
     return a->min_distance - a->margin < b->min_distance - b->margin;
   });
-  out << "closest pairs (min distance at a queried instant; '>=' a certified lower bound where "
-         "bounds alone certified the pair):\n";
+  out << "closest pairs (min distance at a queried instant; '>=' a lower bound where no mesh "
+         "distance was measured):\n";
   for (std::size_t i = 0; i < std::min<std::size_t>(8, closest.size()); ++i) {
     const PairResult& p = *closest[i];
     out << "  " << std::left << std::setw(15) << toString(p.kind) << std::setw(34)
