@@ -14,29 +14,26 @@ std::vector<LinkCollisionGeometry> buildLinkCollisionGeometry(const RobotModel& 
   return out;
 }
 
-std::string collisionGeometryKey(const RobotModel& model) {
-  std::string key = model.name();
-  auto bytes = [&key](const void* data, std::size_t n) {
-    key.append(static_cast<const char*>(data), n);
-  };
-  key += '\0';
+namespace {
+
+/** Appends the model and link names to `bytes`, with separators, and calls
+ *  shape(bytes, geometry) for each collision shape in order: the layout shared by the byte key
+ *  and the identity below. */
+template <class Shape>
+void describeGeometry(const RobotModel& model, std::string& bytes, Shape&& shape) {
+  bytes += model.name();
+  bytes += '\0';
   for (const Link& link : model.links()) {
-    key += link.name;
-    key += '\0';
-    for (const LinkGeometry& g : link.collision) {
-      const std::size_t nv = g.mesh->vertices.size(), nt = g.mesh->triangles.size();
-      bytes(&nv, sizeof nv);
-      bytes(&nt, sizeof nt);
-      for (const Eigen::Vector3d& v : g.mesh->vertices) bytes(v.data(), 3 * sizeof(double));
-      for (const auto& t : g.mesh->triangles) bytes(t.data(), sizeof t);
-      bytes(g.X_LG.matrix().data(), 16 * sizeof(double));
-    }
-    key += '\1';
+    bytes += link.name;
+    bytes += '\0';
+    for (const LinkGeometry& g : link.collision) shape(bytes, g);
+    bytes += '\1';
   }
-  return key;
 }
 
-namespace {
+void appendBytes(std::string& key, const void* data, std::size_t n) {
+  key.append(static_cast<const char*>(data), n);
+}
 
 /** What a model's collision geometry is built from, by identity: the model and link names and
  *  each collision shape's pose, byte for byte, and each shape's mesh object. The meshes are
@@ -53,21 +50,28 @@ struct GeometryIdentity {
 
 GeometryIdentity identityOf(const RobotModel& model) {
   GeometryIdentity id;
-  id.bytes = model.name();
-  id.bytes += '\0';
-  for (const Link& link : model.links()) {
-    id.bytes += link.name;
-    id.bytes += '\0';
-    for (const LinkGeometry& g : link.collision) {
-      id.bytes.append(reinterpret_cast<const char*>(g.X_LG.matrix().data()), 16 * sizeof(double));
-      id.meshes.push_back(g.mesh);
-    }
-    id.bytes += '\1';
-  }
+  describeGeometry(model, id.bytes, [&id](std::string& bytes, const LinkGeometry& g) {
+    appendBytes(bytes, g.X_LG.matrix().data(), 16 * sizeof(double));
+    id.meshes.push_back(g.mesh);
+  });
   return id;
 }
 
 }  // namespace
+
+std::string collisionGeometryKey(const RobotModel& model) {
+  std::string key;
+  describeGeometry(model, key, [](std::string& bytes, const LinkGeometry& g) {
+    const std::size_t nv = g.mesh->vertices.size(), nt = g.mesh->triangles.size();
+    appendBytes(bytes, &nv, sizeof nv);
+    appendBytes(bytes, &nt, sizeof nt);
+    for (const Eigen::Vector3d& v : g.mesh->vertices)
+      appendBytes(bytes, v.data(), 3 * sizeof(double));
+    for (const auto& t : g.mesh->triangles) appendBytes(bytes, t.data(), sizeof t);
+    appendBytes(bytes, g.X_LG.matrix().data(), 16 * sizeof(double));
+  });
+  return key;
+}
 
 std::shared_ptr<const std::vector<LinkCollisionGeometry>> linkCollisionGeometry(
     const RobotModel& model) {

@@ -139,6 +139,13 @@ Box2 projectedBox(const Eigen::Isometry3d& X, const LegMesh::Box& b) {
   return {cx - ex, cx + ex, cz - ez, cz + ez};
 }
 
+/** Distance of a mesh's projected bounding box (posed by X) to the rectangle: a lower bound of
+ *  the mesh's own distance. */
+double meshBoxRectDistance(const Eigen::Isometry3d& X, const LegMesh& m, const Rect2& rect) {
+  const Box2 mb = projectedBox(X, m.box);
+  return boxRectDistance(mb.x0, mb.x1, mb.z0, mb.z1, rect);
+}
+
 std::vector<LegMesh> buildLegMeshes(const RobotModel& model, const LegData& leg) {
   std::vector<LegMesh> out;
   for (std::size_t i = 0; i < leg.path.size(); ++i) {
@@ -214,8 +221,7 @@ double legMeshRectDistance(const LegData& leg, const std::vector<Eigen::Isometry
     const LegMesh& m = leg.meshes[i];
     const Eigen::Isometry3d& X = X_WM[i];
     const double limit = std::min(best, cutoff);
-    const Box2 mb = projectedBox(X, m.box);
-    if (boxRectDistance(mb.x0, mb.x1, mb.z0, mb.z1, rect) >= limit) continue;
+    if (meshBoxRectDistance(X, m, rect) >= limit) continue;
     p.resize(m.p_L.size());
     double d_mesh = std::numeric_limits<double>::infinity();
     for (const LegMesh::Cluster& c : m.clusters) {
@@ -256,10 +262,8 @@ double legMeshRectDistance(const LegData& leg, const std::vector<Eigen::Isometry
 double legMeshRectLowerBound(const LegData& leg, const std::vector<Eigen::Isometry3d>& X_WM,
                              const Rect2& rect) {
   double low = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < leg.meshes.size(); ++i) {
-    const Box2 mb = projectedBox(X_WM[i], leg.meshes[i].box);
-    low = std::min(low, boxRectDistance(mb.x0, mb.x1, mb.z0, mb.z1, rect));
-  }
+  for (std::size_t i = 0; i < leg.meshes.size(); ++i)
+    low = std::min(low, meshBoxRectDistance(X_WM[i], leg.meshes[i], rect));
   return low;
 }
 

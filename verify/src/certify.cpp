@@ -556,11 +556,12 @@ class Certifier {
    *  smallest measured mesh distance and within kMeasureWithin of its margin, measure the mesh
    *  distance at that instant (recorded like any query; it decides nothing: certification is
    *  done), from the hulls when meshDistanceFromHulls() can, else by FCL. Farther pairs keep
-   *  the minimum of their queried instants (or, with none, that hull distance): measuring them all
-   * took about as long as the rest of the mesh queries on the default plan, and at 5 cm the two
-   * feet side by side (hull distance 4.2 cm beyond the margin) alone took FCL 8 ms, a tenth of
-   * verify() (their inner faces lie parallel, so its traversal prunes little; a box-culled scan of
-   * the triangle pairs was no faster), and the chest against each upper arm 0.6 ms. */
+   *  the minimum of their queried instants (or, with none, that hull distance): measuring
+   *  them all took about as long as the rest of the mesh queries on the default plan, and at
+   *  5 cm the two feet side by side (hull distance 4.2 cm beyond the margin) alone took FCL
+   *  8 ms, a tenth of verify() (their inner faces lie parallel, so its traversal prunes little;
+   *  a box-culled scan of the triangle pairs was no faster), and the chest against each upper
+   *  arm 0.6 ms. */
   void measureClosestHullInstants() {
     constexpr double kMeasureWithin = 0.03;  // m
     for (std::size_t p = 0; p < pairs_.size(); ++p) {
@@ -844,6 +845,10 @@ class Certifier {
         // Fail closed: an exception from FCL or libccd, or a distance that is not a number
         // (meshDistanceFcl throws then), leaves the pair undecided on this node.
         double dh = 0;
+        auto noteHull = [&](double lower) {  // a hull lower bound at tm, for the closest instant
+          auto& closest = closest_hull_[static_cast<std::size_t>(p)];
+          if (active && lower >= 0 && lower < closest.second) closest = {tm, lower};
+        };
         try {
           Eigen::Vector3d& u = hull_direction_[static_cast<std::size_t>(p)];
           if (u.squaredNorm() > 0) {
@@ -859,8 +864,7 @@ class Certifier {
             }
             if (gap > need) {
               ++stats_.hull_warm_certified;
-              if (active && gap < closest_hull_[static_cast<std::size_t>(p)].second)
-                closest_hull_[static_cast<std::size_t>(p)] = {tm, gap};
+              noteHull(gap);
               certify(gap);
               continue;
             }
@@ -873,8 +877,7 @@ class Certifier {
             dh = h.lower;
             if (dh > 0) u = (h.p_WB - h.p_WA).normalized();
           }
-          if (active && dh >= 0 && dh < closest_hull_[static_cast<std::size_t>(p)].second)
-            closest_hull_[static_cast<std::size_t>(p)] = {tm, dh};
+          noteHull(dh);
           if (dh > need) {
             ++stats_.hull_certified;
             certify(dh);

@@ -171,14 +171,11 @@ bool exactPointInMesh(const Eigen::Vector3d& p_W, const TriangleMesh& mesh,
                       const Eigen::Isometry3d& X_WM) {
   const auto v = posed(mesh, X_WM);
   // Outside the posed vertices' bounding box (double comparisons of the very coordinates the
-  // predicates below read, so exact): neither inside nor on the surface.
-  if (v.empty()) return false;  // no surface, no inside (as the parity of no crossing)
-  Eigen::Vector3d lo = v.front(), hi = v.front();
-  for (const Eigen::Vector3d& x : v) {
-    lo = lo.cwiseMin(x);
-    hi = hi.cwiseMax(x);
-  }
-  if ((p_W.array() < lo.array()).any() || (p_W.array() > hi.array()).any()) return false;
+  // predicates below read, so exact): neither inside nor on the surface. An empty mesh has an
+  // empty box: no surface, no inside (as the parity of no crossing).
+  Eigen::AlignedBox3d all;
+  for (const Eigen::Vector3d& x : v) all.extend(x);
+  if (!all.contains(p_W)) return false;
   const K::Point_3 p = pt(p_W);
   // Directions with irrational-looking components make grazing hits unlikely; on a grazing
   // hit (the ray meets an edge or vertex) the next direction is tried.
@@ -198,11 +195,10 @@ bool exactPointInMesh(const Eigen::Vector3d& p_W, const TriangleMesh& mesh,
       // advances (or ahead of it where the ray recedes) can neither hold p nor meet the ray:
       // skipped by exact comparisons, without the predicates.
       const Triangle3 corners = tri(v, t);
+      const Eigen::AlignedBox3d b = box(corners);
       bool behind = false;
-      for (int k = 0; k < 3 && !behind; ++k) {
-        const double c0 = corners[0][k], c1 = corners[1][k], c2 = corners[2][k], pk = p_W[k];
-        behind = d[k] > 0 ? (c0 < pk && c1 < pk && c2 < pk) : (c0 > pk && c1 > pk && c2 > pk);
-      }
+      for (int k = 0; k < 3 && !behind; ++k)
+        behind = d[k] > 0 ? b.max()[k] < p_W[k] : b.min()[k] > p_W[k];
       if (behind) continue;
       const K::Triangle_3 kt = ktri(corners);
       if (kt.is_degenerate()) continue;
