@@ -2,12 +2,14 @@
 #include <clearstep/geometry/robot_loader.h>
 
 #include <console_bridge/console.h>
+#include <tinyxml.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -55,6 +57,46 @@ std::string fmt(double v) {
   s.precision(17);
   s << v;
   return s.str();
+}
+
+/** urdfdom 3.0 passes some error messages that quote the URDF's own text to printf as the
+ *  format: `logError(e.what())` for a malformed <origin> xyz/rpy or <box size>, a stringstream
+ *  with the value for a bad sphere/cylinder radius or length and a bad mass value, and the
+ *  material name with its rgba (urdf_parser/src/pose.cpp, link.cpp). A '%' in one of those
+ *  attributes is undefined behaviour there (the fuzzer crashed vfprintf with "%0.1"; "%n"
+ *  writes through a garbage pointer). So those attributes are refused before urdfdom parses.
+ *  They are numbers (a '%' makes them invalid anyway) except the material name. The document
+ *  is parsed with urdfdom's own tinyxml, so it sees the same values (entities such as &#37;
+ *  decoded); a document tinyxml cannot parse is left to urdfdom to report. */
+void refuseFormatDirectives(const Context& ctx, const std::string& xml) {
+  static const std::set<std::string> numeric = {"xyz",    "rpy",    "size", "rgba",
+                                                "radius", "length", "value"};
+  TiXmlDocument doc;
+  doc.Parse(xml.c_str());
+  if (doc.Error()) return;
+  // Iterative pre-order walk: a deeply nested document must not overflow the stack here.
+  const TiXmlNode* node = doc.FirstChildElement();
+  while (node) {
+    if (const TiXmlElement* e = node->ToElement())
+      for (const TiXmlAttribute* a = e->FirstAttribute(); a; a = a->Next()) {
+        const std::string value = a->ValueStr();
+        if (value.find('%') == std::string::npos) continue;
+        if (!numeric.count(a->NameTStr()) &&
+            !(e->ValueStr() == "material" && a->NameTStr() == "name"))
+          continue;
+        std::string shown = value.size() > 60 ? value.substr(0, 60) + "..." : value;
+        fail(ctx, "line " + std::to_string(e->Row()) + ": <" + e->ValueStr() + " " + a->NameTStr() +
+                      "=\"" + shown +
+                      "\">: '%' is not accepted in this attribute (urdfdom 3.0 would print it "
+                      "as a printf format, which can crash)");
+      }
+    if (node->FirstChild()) {
+      node = node->FirstChild();
+      continue;
+    }
+    while (node && !node->NextSibling()) node = node->Parent();
+    if (node) node = node->NextSibling();
+  }
 }
 
 Eigen::Isometry3d toIsometry(const Context& ctx, const urdf::Pose& p, const std::string& where) {
@@ -231,6 +273,7 @@ RobotModel loadRobotFromString(const std::string& urdf_xml, const std::string& b
     ctx.packages[name] = addRoot(dir, "package '" + name + "' directory");
   for (const std::string& r : options.search_roots) addRoot(r, "search root");
 
+  refuseFormatDirectives(ctx, urdf_xml);
   urdf::ModelInterfaceSharedPtr urdf;
   std::vector<std::string> parse_messages, parse_warnings;
   {

@@ -165,6 +165,17 @@ model_case("limit_nan",
            ["limit element for joint [shoulder]", "lower value (nan)"])
 model_case("floating_joint", two_links(jtype="floating", axis=None, limit=""),
            ["joint 'shoulder'", "not supported"])
+# urdfdom 3.0 prints these attribute values as a printf format (found by .ci/fuzz: "%0.1" in an
+# <origin> crashed vfprintf); the loader refuses a '%' there before urdfdom parses.
+model_case("origin_format_directive", two_links(xyz="0 %n%n%n%n 0.2"),
+           ["line 11", '<origin xyz="0 %n%n%n%n 0.2">', "'%' is not accepted"])
+model_case("box_size_format_entity", urdf(link("base", geom='<box size="0.1 &#37;s 0.1"/>')),
+           ['<box size="0.1 %s 0.1">', "'%' is not accepted"],
+           note="the entity &#37; is decoded before the check, as urdfdom's tinyxml decodes it")
+model_case("material_name_format_directive",
+           urdf('  <material name="red%s%s%s%n"><color rgba="1 0 2 1"/></material>\n' + link("base")),
+           ['<material name="red%s%s%s%n">', "'%' is not accepted"],
+           note="the rgba component 2 is out of range: urdfdom would log the name in a format")
 model_case("negative_box", urdf(link("base", geom='<box size="0.1 -0.2 0.1"/>')),
            ["link 'base' <collision>", "<box size>"])
 model_case("zero_scale",

@@ -53,6 +53,10 @@ write("plan_csv", "inferred.csv", corpus.csv_text(rows))
 
 with open(os.path.join(HERE, "..", "bad_inputs", "urdf", "mesh_degenerate_warned.urdf")) as f:
     write("urdf", "mesh.urdf", f.read())
+# The CI fuzz run of 2026-12-18 crashed urdfdom's vfprintf with "%0.1" in an <origin>: keep '%'
+# and malformed numbers in the seeds, so the fuzzer starts next to that path.
+with open(os.path.join(HERE, "..", "bad_inputs", "urdf", "origin_format_directive.urdf")) as f:
+    write("urdf", "origin_percent.urdf", f.read())
 write("urdf", "primitives.urdf", corpus.urdf(
     corpus.link("base", geom='<box size="0.1 0.2 0.3"/>')
     + corpus.link("arm", geom='<cylinder radius="0.05" length="0.3"/>')

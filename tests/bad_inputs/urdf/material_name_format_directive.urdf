@@ -1,0 +1,8 @@
+<?xml version="1.0"?>
+<robot name="r">
+  <material name="red%s%s%s%n"><color rgba="1 0 2 1"/></material>
+  <link name="base">
+    <inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>
+    <collision><origin xyz="0 0 0" rpy="0 0 0"/><geometry><mesh filename="meshes/box.stl"/></geometry></collision>
+  </link>
+</robot>
