@@ -40,6 +40,17 @@ TriangleMesh lumpy(double radius, unsigned seed) {
   return m;
 }
 
+/** Two one-body collision models of lumpy meshes (radii 0.1 and 0.08 m) with the given seeds. */
+struct TwoLumps {
+  TwoLumps(unsigned seed_a, unsigned seed_b)
+      : ra(oneBodyRobot(lumpy(0.1, seed_a), Eigen::Vector3d::Zero())),
+        rb(oneBodyRobot(lumpy(0.08, seed_b), Eigen::Vector3d::Zero())),
+        a(detail::buildCollisionModel(ra, Scene{})),
+        b(detail::buildCollisionModel(rb, Scene{})) {}
+  RobotModel ra, rb;
+  CollisionModel a, b;
+};
+
 /** A plan moving (px, ry) linearly in time between two states (constant velocity). */
 Plan linearPlan(double t1, Eigen::Vector2d q0, Eigen::Vector2d q1, double base_z = 0) {
   std::vector<PlanWaypoint> w(2);
@@ -77,13 +88,8 @@ Scene wallScene(double x_center, double thickness) {
 
 TEST(CollisionEngine, FclMeshDistanceMatchesBruteForce) {
   std::mt19937 rng(3);
-  const TriangleMesh a = lumpy(0.1, 1), b = lumpy(0.08, 2);
-  Scene empty;
-  const RobotModel ra = oneBodyRobot(a, Eigen::Vector3d::Zero());
-  const CollisionModel cma = detail::buildCollisionModel(ra, empty);
-  const RobotModel rb = oneBodyRobot(b, Eigen::Vector3d::Zero());
-  const CollisionModel cmb = detail::buildCollisionModel(rb, empty);
-  const BodyGeometry &A = cma.links[0], &B = cmb.links[0];
+  const TwoLumps two(1, 2);
+  const BodyGeometry &A = two.a.links[0], &B = two.b.links[0];
   int separated = 0;
   double worst = 0;
   for (int i = 0; i < 300; ++i) {
@@ -105,6 +111,37 @@ TEST(CollisionEngine, FclMeshDistanceMatchesBruteForce) {
   }
   EXPECT_GT(separated, 100);
   RecordProperty("max_abs_difference_m", std::to_string(worst));
+}
+
+TEST(CollisionEngine, SeededFclMeshDistanceIsTheUnseededDistance) {
+  // Oracle: brute force over all triangle pairs (and the unseeded query). Seeds: the closest
+  // pair of the previous pose (what the certifier passes), a random pair, out-of-range indices.
+  std::mt19937 rng(17);
+  const TwoLumps two(4, 5);
+  const BodyGeometry &A = two.a.links[0], &B = two.b.links[0];
+  const int na = static_cast<int>(A.mesh.triangles.size());
+  const int nb = static_cast<int>(B.mesh.triangles.size());
+  std::uniform_int_distribution<int> ta(0, na - 1), tb(0, nb - 1);
+  std::pair<int, int> previous{-1, -1};
+  int separated = 0;
+  for (int i = 0; i < 200; ++i) {
+    const Eigen::Isometry3d XA = randomPose(rng, 0.2), XB = randomPose(rng, 0.2);
+    const detail::BodyDistance cold = detail::meshDistanceFcl(A, XA, B, XB);
+    const MeshDistance brute = meshDistance(A.mesh, XA, B.mesh, XB);
+    for (const std::pair<int, int>& seed :
+         {previous, std::pair<int, int>{ta(rng), tb(rng)}, std::pair<int, int>{na, 0},
+          std::pair<int, int>{0, -7}}) {
+      const detail::BodyDistance f = detail::meshDistanceFcl(A, XA, B, XB, seed);
+      EXPECT_EQ(f.distance, cold.distance) << i << " seed " << seed.first << "," << seed.second;
+      if (!brute.intersecting) {
+        EXPECT_NEAR(f.distance, brute.distance, 1e-9) << i;
+      }
+      EXPECT_NEAR((f.p_WB - f.p_WA).norm(), f.distance, 1e-9) << i;
+    }
+    separated += brute.intersecting ? 0 : 1;
+    previous = {cold.triangle_a, cold.triangle_b};
+  }
+  EXPECT_GT(separated, 60);
 }
 
 TEST(CollisionEngine, HullBoundIsTightForConvexBodies) {

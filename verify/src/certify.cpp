@@ -7,6 +7,7 @@
 #include <clearstep/geometry/mesh_distance.h>
 
 #include <fcl/narrowphase/collision_object.h>
+#include <fcl/narrowphase/detail/primitive_shape_algorithm/triangle_distance.h>
 #include <fcl/narrowphase/distance.h>
 
 #include <algorithm>
@@ -104,11 +105,28 @@ void setDistanceFaultHook(DistanceFaultHook hook) {
 }
 
 BodyDistance meshDistanceFcl(const BodyGeometry& a, const Eigen::Isometry3d& X_WA,
-                             const BodyGeometry& b, const Eigen::Isometry3d& X_WB) {
+                             const BodyGeometry& b, const Eigen::Isometry3d& X_WB,
+                             std::pair<int, int> seed) {
   // The geometry overload: a CollisionObject would recompute the shared model's local AABB
   // over all its vertices (and write to it) on every query; the result is the same.
   const fcl::DistanceRequestd req(true);
   fcl::DistanceResultd res;
+  if (seed.first >= 0 && seed.second >= 0 && seed.first < a.bvh->num_tris &&
+      seed.second < b.bvh->num_tris) {
+    // FCL keeps the smallest triangle distance it meets in `res` and prunes every pair of
+    // boxes at least that far apart; it does not reset `res`. Seeded with the distance of the
+    // given triangles (computed as FCL's OBBRSS traversal computes a leaf: the same relative
+    // transform and function), it searches only for closer pairs and returns the same minimum.
+    const fcl::Transform3d tf = toFcl(X_WA).inverse(Eigen::Isometry) * toFcl(X_WB);
+    const fcl::Triangle& ta = a.bvh->tri_indices[seed.first];
+    const fcl::Triangle& tb = b.bvh->tri_indices[seed.second];
+    const fcl::Vector3d* va = a.bvh->vertices;
+    const fcl::Vector3d* vb = b.bvh->vertices;
+    fcl::Vector3d p, q;
+    const double d = fcl::detail::TriangleDistance<double>::triDistance(
+        va[ta[0]], va[ta[1]], va[ta[2]], vb[tb[0]], vb[tb[1]], vb[tb[2]], tf, p, q);
+    if (std::isfinite(d)) res.update(d, a.bvh.get(), b.bvh.get(), seed.first, seed.second, p, q);
+  }
   fcl::distance(a.bvh.get(), toFcl(X_WA), b.bvh.get(), toFcl(X_WB), req, res);
   injectFault(DistanceQuery::Mesh, res.min_distance);
   // A NaN would pass std::max below as 0 (contact), an infinity as certainly clear: neither is
@@ -463,6 +481,7 @@ class Certifier {
         time_stages_(time_stages),
         skip_futile_(skip_futile),
         witness_(pairs.size(), {0, 0}),
+        mesh_seed_(pairs.size(), {-1, -1}),
         certified_(pairs.size()),
         relative_(pairs.size()),
         hull_direction_(pairs.size(), Eigen::Vector3d::Zero()),
@@ -589,8 +608,9 @@ class Certifier {
         if (bd) {
           ++stats_.hull_measured;
         } else {
-          bd = meshDistanceFcl(A, X_A, *B, X_B);
+          bd = meshDistanceFcl(A, X_A, *B, X_B, mesh_seed_[p]);
           ++stats_.mesh_queries;
+          mesh_seed_[p] = {bd->triangle_a, bd->triangle_b};
         }
         record(static_cast<int>(p), t, bd->distance, &*bd);
       } catch (...) {
@@ -900,7 +920,7 @@ class Certifier {
             ScopedTimer timer(stats_.mesh_s, time_stages_);
             ++stats_.mesh_queries;
             ++queries_;
-            bd = meshDistanceFcl(A, X_A, *B, X_B);
+            bd = meshDistanceFcl(A, X_A, *B, X_B, mesh_seed_[static_cast<std::size_t>(p)]);
           }
           if (dh >= 0) gap = std::isinf(gap) ? bd.distance - dh : std::max(gap, bd.distance - dh);
         } catch (const std::exception& e) {
@@ -910,10 +930,12 @@ class Certifier {
           queryFailed(p, ta, tb, tm, "unknown exception");
           continue;
         }
-        if (bd.triangle_a >= 0 && bd.triangle_b >= 0)
+        if (bd.triangle_a >= 0 && bd.triangle_b >= 0) {
           witness_[static_cast<std::size_t>(p)] = {
               A.mesh.triangles[static_cast<std::size_t>(bd.triangle_a)][0],
               B->mesh.triangles[static_cast<std::size_t>(bd.triangle_b)][0]};
+          mesh_seed_[static_cast<std::size_t>(p)] = {bd.triangle_a, bd.triangle_b};
+        }
         d = bd.distance;
         if (dh == 0 && d > 0) {
           ScopedTimer timer(stats_.containment_s, time_stages_);
@@ -1008,6 +1030,9 @@ class Certifier {
   const bool time_stages_;
   const bool skip_futile_;
   std::vector<std::pair<int, int>> witness_;  ///< per pair: a mesh vertex of A and of B
+  /** Per pair: the closest triangles (of A, of B) of its last mesh measurement, where the next
+   *  FCL query starts; -1 before. */
+  std::vector<std::pair<int, int>> mesh_seed_;
   std::vector<std::vector<std::pair<double, double>>> certified_;  ///< obstacle pairs' intervals
   std::vector<std::vector<std::pair<int, double>>> relative_;      ///< self pairs: relativeJoints()
   /** Per pair: the unit direction between the hulls' nearest points at its last GJK query with

@@ -111,14 +111,18 @@ CertificationResult certifyCollisions(
     const std::vector<PieceCriticalPoints>* joint_critical = nullptr);
 
 /** Mesh distance between two bodies at given poses by FCL (BVH), with witness points recomputed
- *  on the closest triangle pair; distance 0 when the surfaces meet. */
+ *  on the closest triangle pair; distance 0 when the surfaces meet. `seed` (a triangle of a, a
+ *  triangle of b; ignored when out of range), typically the closest pair of the pair's previous
+ *  query, is where FCL's search starts: a close seed lets it prune more. The distance is the
+ *  same minimum; between equally close triangle pairs the one reported may differ. */
 struct BodyDistance {
   double distance = 0;
   Eigen::Vector3d p_WA = Eigen::Vector3d::Zero(), p_WB = Eigen::Vector3d::Zero();
   int triangle_a = -1, triangle_b = -1;
 };
 BodyDistance meshDistanceFcl(const BodyGeometry& a, const Eigen::Isometry3d& X_WA,
-                             const BodyGeometry& b, const Eigen::Isometry3d& X_WB);
+                             const BodyGeometry& b, const Eigen::Isometry3d& X_WB,
+                             std::pair<int, int> seed = {-1, -1});
 
 /** Lower bound of the distance between the bodies' convex hulls: the separating-axis gap of
  *  their hull vertices along the direction between the nearest points that FCL's GJK (libccd)
