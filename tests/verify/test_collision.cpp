@@ -4,11 +4,13 @@
 #include "certify.h"
 #include "collision_model.h"
 #include "exact.h"
+#include "hull_gjk.h"
 #include "one_body_fixture.h"
 
 #include <clearstep/geometry/kinematics.h>
 #include <clearstep/geometry/mesh_distance.h>
 
+#include <fcl/narrowphase/distance.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -160,6 +162,79 @@ TEST(CollisionEngine, HullBoundIsTightForConvexBodies) {
       EXPECT_GT(h, brute.distance - 1e-6);
     }
   }
+}
+
+TEST(HullGjk, AgreesWithBruteForceOnBoxesAndWithLibccdOnLumpyHulls) {
+  // Oracles: for boxes (the hull is the mesh) the brute-force mesh distance; for lumpy bodies
+  // FCL's libccd GJK on the same hulls (an independent implementation). The support climbs along
+  // the hull's edges must find what a scan of all vertices finds (the same result without the
+  // adjacency), the nearest points must be the distance apart, and the separating-axis gap along
+  // them (the certifier's bound) must not exceed the brute-force distance.
+  std::mt19937 rng(23);
+  const RobotModel rbox = oneBodyRobot(makeBox({0.1, 0.2, 0.05}), Eigen::Vector3d::Zero());
+  const CollisionModel cbox = detail::buildCollisionModel(rbox, Scene{});
+  const TwoLumps two(6, 7);
+  auto hull = [](const BodyGeometry& g, bool climb) {
+    return detail::GjkHull{&g.hull_vertices, climb ? &g.hull_offsets : nullptr,
+                           climb ? &g.hull_neighbours : nullptr};
+  };
+  int separated_box = 0, overlapping_box = 0, separated_lumpy = 0;
+  for (int i = 0; i < 300; ++i) {
+    const bool boxes = i % 2 == 0;
+    const BodyGeometry& A = boxes ? cbox.links[0] : two.a.links[0];
+    const BodyGeometry& B = boxes ? cbox.links[0] : two.b.links[0];
+    ASSERT_FALSE(A.hull_neighbours.empty());
+    const Eigen::Isometry3d XA = randomPose(rng, 0.3), XB = randomPose(rng, 0.3);
+    const Eigen::Vector3d toward =
+        i % 3 == 0 ? Eigen::Vector3d::Zero() : Eigen::Vector3d::Random().normalized();
+    std::array<int, 2> start{-1, -1};
+    const detail::GjkResult g =
+        detail::gjkHullDistance(hull(A, true), XA, hull(B, true), XB, toward, 1e-9, &start);
+    const detail::GjkResult scan =
+        detail::gjkHullDistance(hull(A, false), XA, hull(B, false), XB, toward, 1e-9);
+    ASSERT_NE(g.status, detail::GjkResult::Status::Failed) << i;
+    EXPECT_EQ(g.status, scan.status) << i;
+    EXPECT_GE(start[0], 0);
+    const MeshDistance brute = meshDistance(A.mesh, XA, B.mesh, XB);
+    if (g.status == detail::GjkResult::Status::Overlapping) {
+      if (boxes) {
+        EXPECT_TRUE(brute.intersecting) << i;
+        ++overlapping_box;
+      }
+      continue;
+    }
+    EXPECT_NEAR(g.distance, scan.distance, 1e-9) << i;
+    EXPECT_NEAR((g.p_WB - g.p_WA).norm(), g.distance, 1e-12) << i;
+    const Eigen::Vector3d u = (g.p_WB - g.p_WA).normalized();
+    double max_a = -1e9, min_b = 1e9;
+    for (const Eigen::Vector3d& v : A.hull_vertices) max_a = std::max(max_a, u.dot(XA * v));
+    for (const Eigen::Vector3d& v : B.hull_vertices) min_b = std::min(min_b, u.dot(XB * v));
+    if (!brute.intersecting) {
+      EXPECT_LE(min_b - max_a, brute.distance + 1e-12) << i;
+    }
+    EXPECT_NEAR(min_b - max_a, g.distance, 1e-8) << i;  // converged: the gap is the distance
+    if (boxes) {
+      EXPECT_FALSE(brute.intersecting) << i;
+      EXPECT_NEAR(g.distance, brute.distance, 1e-8) << i;
+      ++separated_box;
+    } else {
+      fcl::DistanceRequestd req(true);
+      req.gjk_solver_type = fcl::GST_LIBCCD;
+      req.distance_tolerance = 1e-10;
+      fcl::DistanceResultd res;
+      fcl::Transform3d ta = fcl::Transform3d::Identity(), tb = fcl::Transform3d::Identity();
+      ta.linear() = XA.linear();
+      ta.translation() = XA.translation();
+      tb.linear() = XB.linear();
+      tb.translation() = XB.translation();
+      fcl::distance(A.hull.get(), ta, B.hull.get(), tb, req, res);
+      EXPECT_NEAR(g.distance, res.min_distance, 1e-7) << i;
+      ++separated_lumpy;
+    }
+  }
+  EXPECT_GT(separated_box, 40);
+  EXPECT_GT(overlapping_box, 10);
+  EXPECT_GT(separated_lumpy, 40);
 }
 
 TEST(CollisionEngine, MeshDistanceFromHullsIsTheMeshDistanceWhenItAnswers) {

@@ -2,6 +2,7 @@
 
 #include "exact.h"
 #include "fault_injection.h"
+#include "hull_gjk.h"
 
 #include <clearstep/geometry/kinematics.h>
 #include <clearstep/geometry/mesh_distance.h>
@@ -11,6 +12,7 @@
 #include <fcl/narrowphase/distance.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -178,35 +180,51 @@ double axisGap(const BodyGeometry& a, const Eigen::Isometry3d& X_WA, const BodyG
   return u.dot(supportVertex(b, X_WB, -u)) - u.dot(supportVertex(a, X_WA, u)) - kAxisGuard;
 }
 
-/** FCL's GJK (libccd) on the hulls and the separating-axis gap along the direction between its
- *  nearest points: `lower` is -1 when a body has no hull, 0 when they overlap or GJK fails. */
+/** GJK on the hulls and the separating-axis gap along the direction between its nearest
+ *  points: `lower` is -1 when a body has no hull, 0 when they overlap or GJK fails. */
 struct HullGap {
   double lower = 0;
   Eigen::Vector3d p_WA = Eigen::Vector3d::Zero(), p_WB = Eigen::Vector3d::Zero();
 };
 
 HullGap hullGap(const BodyGeometry& a, const Eigen::Isometry3d& X_WA, const BodyGeometry& b,
-                const Eigen::Isometry3d& X_WB) {
+                const Eigen::Isometry3d& X_WB,
+                const Eigen::Vector3d& toward = Eigen::Vector3d::Zero(),
+                std::array<int, 2>* start = nullptr) {
   HullGap out;
   if (!a.hull || !b.hull || a.hull_vertices.empty() || b.hull_vertices.empty()) {
     out.lower = -1;
     return out;
   }
-  fcl::DistanceRequestd req(true);  // with the nearest points
-  req.gjk_solver_type = fcl::GST_LIBCCD;
-  req.distance_tolerance = kGjkTolerance;
-  fcl::DistanceResultd res;
-  fcl::distance(a.hull.get(), toFcl(X_WA), b.hull.get(), toFcl(X_WB), req, res);
-  injectFault(DistanceQuery::Hull, res.min_distance);
-  if (!std::isfinite(res.min_distance)) return out;  // fail closed: no bound
-  if (res.min_distance <= 0) return out;
-  // GJK's distance is not itself a bound (libccd stops when an iteration improves it by less
-  // than the tolerance, which does not bound its error). The separating-axis gap along the
-  // direction between its nearest points is one: for any unit u, the hulls are at least
-  // min_b u.b - max_a u.a apart. With GJK converged, u is the closest direction and the gap is
-  // the distance; a poor u only makes the bound weaker.
-  out.p_WA = res.nearest_points[0];
-  out.p_WB = res.nearest_points[1];
+  // Our GJK (hull_gjk.h) climbs the hulls' edges for its support points and starts from the
+  // pair's last direction; FCL's (libccd) scans every vertex on each support query. FCL's
+  // answers when ours does not converge.
+  const GjkResult g = gjkHullDistance({&a.hull_vertices, &a.hull_offsets, &a.hull_neighbours}, X_WA,
+                                      {&b.hull_vertices, &b.hull_offsets, &b.hull_neighbours}, X_WB,
+                                      toward, kGjkTolerance, start);
+  double distance = 0;
+  if (g.status == GjkResult::Status::Failed) {
+    fcl::DistanceRequestd req(true);  // with the nearest points
+    req.gjk_solver_type = fcl::GST_LIBCCD;
+    req.distance_tolerance = kGjkTolerance;
+    fcl::DistanceResultd res;
+    fcl::distance(a.hull.get(), toFcl(X_WA), b.hull.get(), toFcl(X_WB), req, res);
+    distance = res.min_distance;
+    out.p_WA = res.nearest_points[0];
+    out.p_WB = res.nearest_points[1];
+  } else if (g.status == GjkResult::Status::Separated) {
+    distance = g.distance;
+    out.p_WA = g.p_WA;
+    out.p_WB = g.p_WB;
+  }
+  injectFault(DistanceQuery::Hull, distance);
+  if (!std::isfinite(distance)) return out;  // fail closed: no bound
+  if (distance <= 0) return out;
+  // GJK's distance is not itself a bound (it stops when its own bounds are within the
+  // tolerance, in floating point). The separating-axis gap along the direction between its
+  // nearest points is one: for any unit u, the hulls are at least min_b u.b - max_a u.a apart.
+  // With GJK converged, u is the closest direction and the gap is the distance; a poor u only
+  // makes the bound weaker.
   Eigen::Vector3d u = out.p_WB - out.p_WA;
   const double n = u.norm();
   if (!std::isfinite(n) || !(n > 0)) return out;
@@ -485,6 +503,7 @@ class Certifier {
         certified_(pairs.size()),
         relative_(pairs.size()),
         hull_direction_(pairs.size(), Eigen::Vector3d::Zero()),
+        hull_start_(pairs.size(), {-1, -1}),
         hull_gap_(pairs.size(), kInf),
         closest_hull_(pairs.size(), {0.0, kInf}),
         pose_(plan, model, map) {
@@ -802,6 +821,10 @@ class Certifier {
         mu = std::min(mu + mu_[static_cast<std::size_t>(spec.body_b)], relative);
       }
       const double need = spec.margin + mu;
+      // Every bound must clear the need by the ambiguity band (at least the rounding allowance
+      // of a mesh distance) to certify: a pair within the band of its margin is left to the
+      // exact tie-break however tight the bound that found it (touching at 0 +- 1e-9 m is never
+      // certified, whether a hull, a sphere or a mesh distance comes that close).
       const double guard = std::max(kMeshGuard, opt_.ambiguity_band_m);
       auto certify = [&](double lower_bound) {
         acc.certified_time += span;
@@ -837,7 +860,7 @@ class Certifier {
         // Cheap lower bounds first: bounding spheres, then convex hulls.
         const double ds = (X_A * A.sphere_center - X_B * B->sphere_center).norm() -
                           A.sphere_radius - B->sphere_radius;
-        if (ds > need) {
+        if (ds - guard > need) {
           ++stats_.sphere_certified;
           certify(ds);
           continue;
@@ -882,7 +905,7 @@ class Certifier {
               ++queries_;
               gap = axisGap(A, X_A, *B, X_B, u);
             }
-            if (gap > need) {
+            if (gap - guard > need) {
               ++stats_.hull_warm_certified;
               noteHull(gap);
               certify(gap);
@@ -893,12 +916,13 @@ class Certifier {
             ScopedTimer timer(stats_.hull_s, time_stages_);
             ++stats_.hull_queries;
             ++queries_;
-            const HullGap h = hullGap(A, X_A, *B, X_B);
+            const HullGap h =
+                hullGap(A, X_A, *B, X_B, u, &hull_start_[static_cast<std::size_t>(p)]);
             dh = h.lower;
             if (dh > 0) u = (h.p_WB - h.p_WA).normalized();
           }
           noteHull(dh);
-          if (dh > need) {
+          if (dh - guard > need) {
             ++stats_.hull_certified;
             certify(dh);
             continue;
@@ -1038,6 +1062,9 @@ class Certifier {
   /** Per pair: the unit direction between the hulls' nearest points at its last GJK query with
    *  separated hulls; zero before. */
   std::vector<Eigen::Vector3d> hull_direction_;
+  /** Per pair: the hull vertices of A and B where its last GJK query's support climbs ended
+   *  (-1 before), where the next one starts. */
+  std::vector<std::array<int, 2>> hull_start_;
   /** Per pair: the largest (mesh − hull distance) seen so far, m; infinite before the first. */
   std::vector<double> hull_gap_;
   /** Per pair: the queried instant of its smallest hull distance, and that distance (m). */

@@ -1,4 +1,5 @@
 #include "collision_model.h"
+#include "hull_gjk.h"
 
 #include <clearstep/geometry/link_hulls.h>
 #include <clearstep/geometry/recent_cache.h>
@@ -33,6 +34,7 @@ BodyGeometry makeBody(std::string name, int link, TriangleMesh mesh, const Trian
   b.bvh = makeBvh(b.mesh);
   if (!hull.triangles.empty()) {
     b.hull_vertices = hull.vertices;
+    hullAdjacency(hull.triangles, hull.vertices.size(), b.hull_offsets, b.hull_neighbours);
     auto verts =
         std::make_shared<std::vector<fcl::Vector3d>>(hull.vertices.begin(), hull.vertices.end());
     auto faces = std::make_shared<std::vector<int>>();

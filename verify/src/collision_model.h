@@ -29,6 +29,9 @@ struct BodyGeometry {
   std::shared_ptr<BvhModel> bvh;       ///< FCL BVH of `mesh`
   std::shared_ptr<fcl::Convexd> hull;  ///< FCL convex hull of `mesh` (null if degenerate)
   std::vector<Eigen::Vector3d> hull_vertices;  ///< hull vertices (subset of mesh vertices)
+  /** The hull's vertex adjacency (hullAdjacency(), CSR) for GJK's support queries; empty
+   *  without a hull. */
+  std::vector<int> hull_offsets, hull_neighbours;
   Eigen::Vector3d sphere_center = Eigen::Vector3d::Zero();  ///< bounding sphere, body frame
   double sphere_radius = 0;
   double radius = 0;  ///< max |p| over vertices: distance bound from the frame origin, m
