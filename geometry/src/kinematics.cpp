@@ -68,18 +68,16 @@ void childPose(const Eigen::Isometry3d& X_WP, const Joint& j, double q, Eigen::I
     R_PC = R_PJ;
     if (j.type == JointType::Prismatic) p_PC += R_PJ * (j.axis_J * q);
   }
-  const Eigen::Matrix3d& R_WP = X_WP.linear();
-  const Eigen::Vector3d& p_WP = X_WP.translation();
-  Eigen::Matrix3d R_WC;
-  Eigen::Vector3d p_WC;
+  // X_WC = X_WP X_PC, each entry written once (X_WP is another link's pose: no aliasing).
+  const Eigen::Matrix4d& P = X_WP.matrix();
+  Eigen::Matrix4d& M = X_WC.matrix();
   for (int r = 0; r < 3; ++r) {
     for (int k = 0; k < 3; ++k)
-      R_WC(r, k) = R_WP(r, 0) * R_PC(0, k) + R_WP(r, 1) * R_PC(1, k) + R_WP(r, 2) * R_PC(2, k);
-    p_WC[r] = R_WP(r, 0) * p_PC[0] + R_WP(r, 1) * p_PC[1] + R_WP(r, 2) * p_PC[2] + p_WP[r];
+      M(r, k) = P(r, 0) * R_PC(0, k) + P(r, 1) * R_PC(1, k) + P(r, 2) * R_PC(2, k);
+    M(r, 3) = P(r, 0) * p_PC[0] + P(r, 1) * p_PC[1] + P(r, 2) * p_PC[2] + P(r, 3);
+    M(3, r) = 0.0;
   }
-  X_WC.matrix().setIdentity();
-  X_WC.linear() = R_WC;
-  X_WC.translation() = p_WC;
+  M(3, 3) = 1.0;
 }
 
 }  // namespace
