@@ -168,16 +168,34 @@ Eigen::Vector3d supportVertex(const BodyGeometry& g, const Eigen::Isometry3d& X,
   return X * g.hull_vertices[best];
 }
 
+/** max over the body's hull vertices v of u_W . (X v): u_W . p + max (R^T u_W) . v, every
+ *  vertex looked at (four running maxima, so that the comparisons do not wait on each other).
+ *  NaN when there is no vertex or u_W or X is not finite (std::max would skip NaN dots). */
+double maxProjection(const BodyGeometry& g, const Eigen::Isometry3d& X,
+                     const Eigen::Vector3d& u_W) {
+  const Eigen::Vector3d d = X.linear().transpose() * u_W;
+  const std::vector<Eigen::Vector3d>& v = g.hull_vertices;
+  const double offset = u_W.dot(X.translation());
+  if (v.empty() || !d.allFinite() || !std::isfinite(offset))
+    return std::numeric_limits<double>::quiet_NaN();
+  double m[4] = {-kInf, -kInf, -kInf, -kInf};
+  std::size_t i = 0;
+  for (; i + 4 <= v.size(); i += 4)
+    for (std::size_t k = 0; k < 4; ++k) m[k] = std::max(m[k], d.dot(v[i + k]));
+  for (; i < v.size(); ++i) m[0] = std::max(m[0], d.dot(v[i]));
+  return offset + std::max(std::max(m[0], m[1]), std::max(m[2], m[3]));
+}
+
 }  // namespace
 
 namespace {
 
 /** A lower bound of the distance between the bodies' hulls for any unit u: the gap
  *  min_b u.b - max_a u.a of their hull vertices along u, less a rounding allowance (negative
- *  when the projections overlap). */
+ *  when the projections overlap; NaN when a pose or u is not finite). */
 double axisGap(const BodyGeometry& a, const Eigen::Isometry3d& X_WA, const BodyGeometry& b,
                const Eigen::Isometry3d& X_WB, const Eigen::Vector3d& u) {
-  return u.dot(supportVertex(b, X_WB, -u)) - u.dot(supportVertex(a, X_WA, u)) - kAxisGuard;
+  return -maxProjection(b, X_WB, -u) - maxProjection(a, X_WA, u) - kAxisGuard;
 }
 
 /** GJK on the hulls and the separating-axis gap along the direction between its nearest
