@@ -5,6 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+#include <random>
 #include <string>
 
 namespace {
@@ -104,6 +107,27 @@ TEST(LinkCollisionGeometry, TheSameMeshObjectUnderAnotherPoseIsAnotherGeometry) 
   EXPECT_NE(g, h);
   EXPECT_NE((*g)[0].mesh.vertices, (*h)[0].mesh.vertices);
   EXPECT_EQ((*h)[0].mesh.vertices, buildLinkCollisionGeometry(moved)[0].mesh.vertices);
+}
+
+TEST(MaxDot, EqualsAPlainScanForEveryCountAndSkipsNaN) {
+  // Oracle: a plain scan. Counts 0..13 cover every remainder of the four-way split; the maximum
+  // is put at every position once; a NaN point is skipped as the scan's std::max skips it.
+  std::mt19937 rng(29);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (std::size_t n = 0; n <= 13; ++n)
+    for (std::size_t top = 0; top < std::max<std::size_t>(n, 1); ++top) {
+      std::vector<Eigen::Vector3d> p(n);
+      for (auto& v : p) v = Eigen::Vector3d(u(rng), u(rng), u(rng));
+      const Eigen::Vector3d d = Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized();
+      if (n > 0) p[top] = 5.0 * d;  // the largest projection, at position `top`
+      if (n > 2) p[(top + 1) % n] = Eigen::Vector3d::Constant(std::nan(""));
+      double scan = -std::numeric_limits<double>::infinity();
+      for (const auto& v : p) scan = std::max(scan, d.dot(v));
+      EXPECT_EQ(maxDot(p, d), scan) << n << " " << top;
+      if (n > 0) {
+        EXPECT_EQ(maxDot(p, d), d.dot(p[top])) << n << " " << top;
+      }
+    }
 }
 
 }  // namespace

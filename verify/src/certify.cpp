@@ -5,6 +5,7 @@
 #include "hull_gjk.h"
 
 #include <clearstep/geometry/kinematics.h>
+#include <clearstep/geometry/link_hulls.h>
 #include <clearstep/geometry/mesh_distance.h>
 
 #include <fcl/narrowphase/collision_object.h>
@@ -169,21 +170,15 @@ Eigen::Vector3d supportVertex(const BodyGeometry& g, const Eigen::Isometry3d& X,
 }
 
 /** max over the body's hull vertices v of u_W . (X v): u_W . p + max (R^T u_W) . v, every
- *  vertex looked at (four running maxima, so that the comparisons do not wait on each other).
- *  NaN when there is no vertex or u_W or X is not finite (std::max would skip NaN dots). */
+ *  vertex looked at. NaN when there is no vertex or u_W or X is not finite (maxDot() skips NaN
+ *  products). */
 double maxProjection(const BodyGeometry& g, const Eigen::Isometry3d& X,
                      const Eigen::Vector3d& u_W) {
   const Eigen::Vector3d d = X.linear().transpose() * u_W;
-  const std::vector<Eigen::Vector3d>& v = g.hull_vertices;
   const double offset = u_W.dot(X.translation());
-  if (v.empty() || !d.allFinite() || !std::isfinite(offset))
+  if (g.hull_vertices.empty() || !d.allFinite() || !std::isfinite(offset))
     return std::numeric_limits<double>::quiet_NaN();
-  double m[4] = {-kInf, -kInf, -kInf, -kInf};
-  std::size_t i = 0;
-  for (; i + 4 <= v.size(); i += 4)
-    for (std::size_t k = 0; k < 4; ++k) m[k] = std::max(m[k], d.dot(v[i + k]));
-  for (; i < v.size(); ++i) m[0] = std::max(m[0], d.dot(v[i]));
-  return offset + std::max(std::max(m[0], m[1]), std::max(m[2], m[3]));
+  return offset + maxDot(g.hull_vertices, d);
 }
 
 }  // namespace

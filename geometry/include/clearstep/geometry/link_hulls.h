@@ -7,6 +7,8 @@
 #include <clearstep/geometry/mesh.h>
 #include <clearstep/geometry/robot_model.h>
 
+#include <algorithm>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -34,5 +36,18 @@ std::vector<LinkCollisionGeometry> buildLinkCollisionGeometry(const RobotModel& 
 /** Everything linkCollisionGeometry() depends on, byte for byte: the model and link names, and
  *  each collision mesh's vertices, triangles and pose. */
 std::string collisionGeometryKey(const RobotModel& model);
+
+/** max over the points p of d.p (the support value of their hull along d), -infinity for no
+ *  points. Four running maxima, so that the comparisons do not wait on each other; max is
+ *  exact, so the result is that of a plain scan. A NaN product is skipped. */
+inline double maxDot(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& d) {
+  constexpr double kLow = -std::numeric_limits<double>::infinity();
+  double m[4] = {kLow, kLow, kLow, kLow};
+  std::size_t i = 0;
+  for (; i + 4 <= points.size(); i += 4)
+    for (std::size_t k = 0; k < 4; ++k) m[k] = std::max(m[k], d.dot(points[i + k]));
+  for (; i < points.size(); ++i) m[0] = std::max(m[0], d.dot(points[i]));
+  return std::max(std::max(m[0], m[1]), std::max(m[2], m[3]));
+}
 
 }  // namespace clearstep
