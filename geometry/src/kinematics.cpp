@@ -45,6 +45,37 @@ void childPose(const Eigen::Isometry3d& X_WP, const Joint& j, double q, Eigen::I
     // Rodrigues: R(q) = c I + s [a]x + (1 - c) a a^T.
     const double c = std::cos(q), s = std::sin(q), v = 1.0 - c;
     const Eigen::Vector3d& a = j.axis_J;
+    // R_PJ is often exactly the identity (URDF joints without rpy): then the product is R
+    // itself (1 r + 0 s + 0 u = r in floating point up to the sign of a zero).
+    const bool identity = R_PJ(0, 0) == 1.0 && R_PJ(1, 1) == 1.0 && R_PJ(2, 2) == 1.0 &&
+                          R_PJ(0, 1) == 0.0 && R_PJ(0, 2) == 0.0 && R_PJ(1, 0) == 0.0 &&
+                          R_PJ(1, 2) == 0.0 && R_PJ(2, 0) == 0.0 && R_PJ(2, 1) == 0.0;
+    // And the axis is often +-e_k: R(q) then has two zero entries per column, and the product
+    // with the parent's rotation needs four of its nine columns' products. The same values as
+    // the general path below (the products with R's zero entries add only signed zeros, and
+    // Rodrigues' diagonal entry on the axis is c + (1 - c), not always exactly 1), up to the
+    // sign of a zero.
+    const int ax = a.y() == 0.0 && a.z() == 0.0   ? 0
+                   : a.x() == 0.0 && a.z() == 0.0 ? 1
+                   : a.x() == 0.0 && a.y() == 0.0 ? 2
+                                                  : -1;
+    if (identity && ax >= 0 && std::abs(a[ax]) == 1.0) {
+      // About e_k (k = ax), with (k, i, j) cyclic: R e_k = e_k, R e_i = c e_i + s' e_j,
+      // R e_j = c e_j - s' e_i, where s' = a_k s.
+      const int k = ax, i = (k + 1) % 3, jj = (k + 2) % 3;
+      const double sk = a[k] * s, one = c + v * a[k] * a[k];
+      const Eigen::Matrix4d& P = X_WP.matrix();
+      Eigen::Matrix4d& M = X_WC.matrix();
+      for (int r = 0; r < 3; ++r) {
+        M(r, k) = P(r, k) * one;
+        M(r, i) = P(r, i) * c + P(r, jj) * sk;
+        M(r, jj) = P(r, jj) * c - P(r, i) * sk;
+        M(r, 3) = P(r, 0) * p_PC[0] + P(r, 1) * p_PC[1] + P(r, 2) * p_PC[2] + P(r, 3);
+        M(3, r) = 0.0;
+      }
+      M(3, 3) = 1.0;
+      return;
+    }
     double R[3][3];
     R[0][0] = c + v * a.x() * a.x();
     R[1][1] = c + v * a.y() * a.y();
@@ -55,11 +86,6 @@ void childPose(const Eigen::Isometry3d& X_WP, const Joint& j, double q, Eigen::I
     R[2][0] = v * a.x() * a.z() - s * a.y();
     R[1][2] = v * a.y() * a.z() - s * a.x();
     R[2][1] = v * a.y() * a.z() + s * a.x();
-    // R_PJ is often exactly the identity (URDF joints without rpy): then the product is R
-    // itself (1 r + 0 s + 0 u = r in floating point up to the sign of a zero).
-    const bool identity = R_PJ(0, 0) == 1.0 && R_PJ(1, 1) == 1.0 && R_PJ(2, 2) == 1.0 &&
-                          R_PJ(0, 1) == 0.0 && R_PJ(0, 2) == 0.0 && R_PJ(1, 0) == 0.0 &&
-                          R_PJ(1, 2) == 0.0 && R_PJ(2, 0) == 0.0 && R_PJ(2, 1) == 0.0;
     for (int r = 0; r < 3; ++r)
       for (int k = 0; k < 3; ++k)
         R_PC(r, k) =

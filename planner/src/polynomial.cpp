@@ -246,6 +246,16 @@ std::vector<double> Polynomial::realRoots(double a, double b) const {
   return std::vector<double>(roots.data(), roots.data() + n);
 }
 
+void Polynomial::appendCriticalPoints(double a, double b, std::vector<double>& out) const {
+  checkInterval("Polynomial::appendCriticalPoints", a, b);
+  if (degree() < 2) return;
+  Scratch<double> d(coefficients_.size() - 1);
+  const Coeffs dp = derivativeOf(coeffsOf(*this), d.data());
+  Scratch<double> roots(rootCapacity(dp.degree()));
+  const std::size_t n = rootsRecursive(dp, a, b, roots.data());
+  out.insert(out.end(), roots.data(), roots.data() + n);
+}
+
 Extrema Polynomial::extrema(double a, double b) const {
   checkInterval("Polynomial::extrema", a, b);
   // a, the real roots of p' in [a, b], b; on the stack for low degrees.

@@ -123,7 +123,10 @@ TEST(Kinematics, MatchesIsometryCompositionOnRandomChains) {
   auto unit = [&] { return Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized(); };
   const JointType types[] = {JointType::Revolute, JointType::Continuous, JointType::Prismatic,
                              JointType::Fixed};
-  for (int trial = 0; trial < 20; ++trial) {
+  for (int trial = 0; trial < 40; ++trial) {
+    // Odd trials: every axis +-e_x, +-e_y or +-e_z and no joint rotation (as in most URDFs,
+    // HRP-2's among them), the case childPose() takes a shorter path for.
+    const bool aligned = trial % 2 == 1;
     const int n = 12;
     std::vector<Link> links;
     std::vector<Joint> joints;
@@ -131,9 +134,11 @@ TEST(Kinematics, MatchesIsometryCompositionOnRandomChains) {
     for (int k = 1; k <= n; ++k) {
       links.push_back(massLink("l" + std::to_string(k), 1.0, {0, 0, 0}));
       std::uniform_int_distribution<int> parent(0, k - 1);
+      const Eigen::Vector3d axis =
+          aligned ? Eigen::Vector3d::Unit(k % 3) * (u(rng) < 0 ? -1.0 : 1.0) : unit();
       Joint j = joint("j" + std::to_string(k), types[(k + trial) % 4], parent(rng), k,
-                      Eigen::Vector3d(u(rng), u(rng), u(rng)) * 0.3, unit());
-      j.X_PJ.linear() = Eigen::AngleAxisd(3.0 * u(rng), unit()).toRotationMatrix();
+                      Eigen::Vector3d(u(rng), u(rng), u(rng)) * 0.3, axis);
+      if (!aligned) j.X_PJ.linear() = Eigen::AngleAxisd(3.0 * u(rng), unit()).toRotationMatrix();
       joints.push_back(j);
     }
     const RobotModel m("chain", std::move(links), std::move(joints));

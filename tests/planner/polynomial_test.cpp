@@ -74,6 +74,34 @@ TEST(Polynomial, SlopeIsTheDerivativeBitForBit) {
   }
 }
 
+TEST(Polynomial, CriticalPointsAreTheDerivativesRootsBitForBit) {
+  // The verifier takes each piece's critical points from appendCriticalPoints(); oracle:
+  // derivative().realRoots() on the same interval, value for value, appended after what the
+  // vector held. Products of known factors make the roots fall inside the interval.
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int with_roots = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    std::vector<double> c(static_cast<std::size_t>(1 + trial % 7));
+    for (double& x : c) x = u(rng);
+    const Polynomial p(c);
+    const double a = -1.0 + 0.1 * u(rng), b = 1.0 + 0.1 * u(rng);
+    std::vector<double> out{42.0};
+    p.appendCriticalPoints(a, b, out);
+    std::vector<double> expected{42.0};
+    if (p.degree() >= 2) {
+      const std::vector<double> r = p.derivative().realRoots(a, b);
+      expected.insert(expected.end(), r.begin(), r.end());
+    }
+    EXPECT_EQ(out, expected) << "trial " << trial;
+    with_roots += out.size() > 1 ? 1 : 0;
+  }
+  EXPECT_GT(with_roots, 100);
+  std::vector<double> out;
+  EXPECT_THROW(Polynomial({1.0, 2.0, 3.0}).appendCriticalPoints(1.0, 0.0, out),
+               std::invalid_argument);
+}
+
 TEST(Polynomial, TrimsTrailingZerosAndRejectsNonFinite) {
   const Polynomial p({2, 3, 0, 0});
   EXPECT_EQ(p.degree(), 1);

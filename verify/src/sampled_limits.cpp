@@ -138,10 +138,7 @@ PieceCriticalPoints::PieceCriticalPoints(const PiecewisePolynomial& f) {
   offset_.push_back(0);
   for (std::size_t i = 0; i < f.numPieces(); ++i) {
     const Polynomial& p = f.pieces()[i];
-    if (p.degree() >= 2) {
-      const std::vector<double> r = p.derivative(1).realRoots(0.0, knots[i + 1] - knots[i]);
-      roots_.insert(roots_.end(), r.begin(), r.end());
-    }
+    p.appendCriticalPoints(0.0, knots[i + 1] - knots[i], roots_);
     offset_.push_back(roots_.size());
   }
 }

@@ -79,6 +79,12 @@ class Polynomial {
    *  polynomial (which vanishes everywhere). */
   std::vector<double> realRoots(double a, double b) const;
 
+  /** The real roots of p' in [a, b], ascending, appended to `out`: the same values as
+   *  derivative().realRoots(a, b), without building p' or a result vector. Nothing for degree
+   *  <= 1 (p' constant; realRoots() would throw on the zero polynomial of a constant p).
+   *  @throws std::invalid_argument as realRoots() does for a bad interval. */
+  void appendCriticalPoints(double a, double b, std::vector<double>& out) const;
+
   /** The extrema of p over the closed interval [a, b] (a == b allowed): candidates are a, b
    *  and the real roots of p' in [a, b]. @throws std::invalid_argument when a or b is not
    *  finite or a > b. */
