@@ -156,7 +156,7 @@ TEST(Pitfalls, MovedBodiesNeedNoBoundingVolumeRefresh) {
 }
 
 TEST(Pitfalls, HullLowerBoundIsBelowAndWithinMicrometresOfTheTrueDistance) {
-  // FCL's GJK on the convex hulls (hullDistanceLowerBound, tolerance subtracted) against the
+  // GJK on the convex hulls (hullDistanceLowerBound, tolerance subtracted) against the
   // closed-form face distance at our margins (1, 5 and 10 mm) and at rotated poses against the
   // BVH mesh distance: never above it, and within 1e-5 m (a hundredth of the smallest margin).
   const RobotModel model = oneBodyRobot(makeBox({0.02, 0.02, 0.02}));

@@ -153,22 +153,6 @@ BodyDistance meshDistanceFcl(const BodyGeometry& a, const Eigen::Isometry3d& X_W
 
 namespace {
 
-/** The body's hull vertex (a mesh vertex too) farthest in direction d_W, posed in W. */
-Eigen::Vector3d supportVertex(const BodyGeometry& g, const Eigen::Isometry3d& X,
-                              const Eigen::Vector3d& d_W) {
-  const Eigen::Vector3d d = X.linear().transpose() * d_W;  // in the body frame
-  std::size_t best = 0;
-  double best_dot = -kInf;
-  for (std::size_t i = 0; i < g.hull_vertices.size(); ++i) {
-    const double v = d.dot(g.hull_vertices[i]);
-    if (v > best_dot) {
-      best_dot = v;
-      best = i;
-    }
-  }
-  return X * g.hull_vertices[best];
-}
-
 /** max over the body's hull vertices v of u_W . (X v): u_W . p + max (R^T u_W) . v, every
  *  vertex looked at. NaN when there is no vertex or u_W or X is not finite (maxDot() skips NaN
  *  products). */
@@ -295,11 +279,20 @@ std::optional<BodyDistance> meshDistanceFromHulls(const BodyGeometry& a,
 }
 
 double facingVertexDistance(const BodyGeometry& a, const Eigen::Isometry3d& X_WA,
-                            const BodyGeometry& b, const Eigen::Isometry3d& X_WB) {
+                            const BodyGeometry& b, const Eigen::Isometry3d& X_WB,
+                            std::array<int, 2>* start) {
   if (a.hull_vertices.empty() || b.hull_vertices.empty()) return kInf;
   Eigen::Vector3d toward = X_WB * b.sphere_center - X_WA * a.sphere_center;
   if (!(toward.squaredNorm() > 0)) toward = Eigen::Vector3d::UnitX();
-  return (supportVertex(a, X_WA, toward) - supportVertex(b, X_WB, -toward)).norm();
+  // Any two vertices give an upper bound: the hull climbs' ends are as good as the scan's.
+  const int ia = hullSupport({&a.hull_vertices, &a.hull_offsets, &a.hull_neighbours}, X_WA, toward,
+                             start ? (*start)[0] : -1);
+  const int ib = hullSupport({&b.hull_vertices, &b.hull_offsets, &b.hull_neighbours}, X_WB, -toward,
+                             start ? (*start)[1] : -1);
+  if (start) *start = {ia, ib};
+  return (X_WA * a.hull_vertices[static_cast<std::size_t>(ia)] -
+          X_WB * b.hull_vertices[static_cast<std::size_t>(ib)])
+      .norm();
 }
 
 double floorDistance(const BodyGeometry& a, const Eigen::Isometry3d& X_WA, int* vertex) {
@@ -517,6 +510,7 @@ class Certifier {
         relative_(pairs.size()),
         hull_direction_(pairs.size(), Eigen::Vector3d::Zero()),
         hull_start_(pairs.size(), {-1, -1}),
+        facing_start_(pairs.size(), {-1, -1}),
         hull_gap_(pairs.size(), kInf),
         closest_hull_(pairs.size(), {0.0, kInf}),
         pose_(plan, model, map) {
@@ -891,7 +885,10 @@ class Certifier {
           double upper = (X_A * A.mesh.vertices[static_cast<std::size_t>(va)] -
                           X_B * B->mesh.vertices[static_cast<std::size_t>(vb)])
                              .norm();
-          if (upper > need) upper = std::min(upper, facingVertexDistance(A, X_A, *B, X_B));
+          if (upper > need)
+            upper = std::min(
+                upper,
+                facingVertexDistance(A, X_A, *B, X_B, &facing_start_[static_cast<std::size_t>(p)]));
           if (upper <= need) {
             ++stats_.futile_skipped;
             next.push_back(p);
@@ -1078,6 +1075,9 @@ class Certifier {
   /** Per pair: the hull vertices of A and B where its last GJK query's support climbs ended
    *  (-1 before), where the next one starts. */
   std::vector<std::array<int, 2>> hull_start_;
+  /** Per pair: the vertices of A and B of its last facingVertexDistance(), where the next
+   *  one's climbs start (-1 before). */
+  std::vector<std::array<int, 2>> facing_start_;
   /** Per pair: the largest (mesh − hull distance) seen so far, m; infinite before the first. */
   std::vector<double> hull_gap_;
   /** Per pair: the queried instant of its smallest hull distance, and that distance (m). */

@@ -7,6 +7,7 @@
 #include <clearstep/verify/report.h>
 #include <clearstep/verify/verify.h>
 
+#include <array>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -125,9 +126,9 @@ BodyDistance meshDistanceFcl(const BodyGeometry& a, const Eigen::Isometry3d& X_W
                              std::pair<int, int> seed = {-1, -1});
 
 /** Lower bound of the distance between the bodies' convex hulls: the separating-axis gap of
- *  their hull vertices along the direction between the nearest points that FCL's GJK (libccd)
- *  finds, less a rounding allowance; 0 when they overlap or GJK fails; -1 when a body has no
- *  hull. */
+ *  their hull vertices along the direction between the nearest points that GJK finds (ours,
+ *  hull_gjk.h; FCL's libccd GJK when ours does not converge), less a rounding allowance; 0 when
+ *  they overlap or GJK fails; -1 when a body has no hull. */
 double hullDistanceLowerBound(const BodyGeometry& a, const Eigen::Isometry3d& X_WA,
                               const BodyGeometry& b, const Eigen::Isometry3d& X_WB);
 
@@ -156,9 +157,11 @@ ObstacleProximity obstacleProximity(const CollisionModel& cm, const VerifyOption
 
 /** An upper bound of the mesh distance of two posed bodies: the distance between the hull
  *  vertex of each (hull vertices are mesh vertices) farthest toward the other's bounding-sphere
- *  centre; infinite when a body has no hull. */
+ *  centre (found by hullSupport(): a climb from `start` when given, in and out); infinite when
+ *  a body has no hull. */
 double facingVertexDistance(const BodyGeometry& a, const Eigen::Isometry3d& X_WA,
-                            const BodyGeometry& b, const Eigen::Isometry3d& X_WB);
+                            const BodyGeometry& b, const Eigen::Isometry3d& X_WB,
+                            std::array<int, 2>* start = nullptr);
 
 /** Height above the floor of the lowest vertex (exact for the mesh: hull vertices are mesh
  *  vertices), m; negative when below. */

@@ -85,6 +85,16 @@ class Support {
   int last_;
 };
 
+}  // namespace
+
+int hullSupport(const GjkHull& h, const Eigen::Isometry3d& X, const Eigen::Vector3d& d_W,
+                int start) {
+  if (!h.vertices || h.vertices->empty()) return -1;
+  return Support(h, X, start)(d_W);
+}
+
+namespace {
+
 /** A simplex of the Minkowski difference a - b: its points w = p_a - p_b with their origins. */
 struct Simplex {
   std::array<Eigen::Vector3d, 4> w, pa, pb;

@@ -23,6 +23,14 @@ struct GjkHull {
 void hullAdjacency(const std::vector<std::array<int, 3>>& triangles, std::size_t vertex_count,
                    std::vector<int>& offsets, std::vector<int>& neighbours);
 
+/** The index of a vertex of h farthest along the world direction d_W with h posed by X: a
+ *  climb along the hull's edges from `start` when it is a vertex index and h has adjacency,
+ *  else a scan of all vertices. On a convex hull a climb ends at a farthest vertex; in floating
+ *  point it may end one rounding step short, so callers that need a bound take the vertex as a
+ *  point of the body only (it is one), never as the exact support. */
+int hullSupport(const GjkHull& h, const Eigen::Isometry3d& X, const Eigen::Vector3d& d_W,
+                int start = -1);
+
 struct GjkResult {
   enum class Status {
     Separated,    ///< distance, nearest points valid
