@@ -392,13 +392,14 @@ TEST(CollisionEngine, TheLinkGeometryCacheNeverServesAnotherModelsGeometry) {
 TEST(RangeExtrema, AgreesWithThePiecewiseExtremaOnRandomIntervals) {
   // Random cubic and quartic pieces (with sign changes of the derivative inside them) and
   // random intervals, some reaching outside the knots or lying inside one piece: the cached
-  // critical points give the extrema that PiecewisePolynomial::extrema() solves for.
+  // critical points give the extrema that PiecewisePolynomial::extrema() solves for. 12 or 40
+  // pieces, so that some intervals span many whole pieces.
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> c(-1, 1), len(0.05, 0.4);
   for (int f = 0; f < 20; ++f) {
     std::vector<double> knots{0.3};
     std::vector<Polynomial> pieces;
-    for (int i = 0; i < 12; ++i) {
+    for (int i = 0; i < (f < 10 ? 12 : 40); ++i) {
       knots.push_back(knots.back() + len(rng));
       std::vector<double> a(static_cast<std::size_t>(f % 2 == 0 ? 4 : 5));
       for (double& x : a) x = 20 * c(rng);
