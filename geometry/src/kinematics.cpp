@@ -34,10 +34,22 @@ void checkConfiguration(const char* fn, const RobotModel& model, const Eigen::Is
     throw std::invalid_argument(std::string(fn) + "(): the base pose is not finite");
 }
 
+/** The translation and bottom row of M = P X_PC once M's rotation is written: P p_PC + p_P. */
+void poseRest(const Eigen::Matrix4d& P, const Eigen::Vector3d& p_PC, Eigen::Matrix4d& M) {
+  for (int r = 0; r < 3; ++r) {
+    M(r, 3) = P(r, 0) * p_PC[0] + P(r, 1) * p_PC[1] + P(r, 2) * p_PC[2] + P(r, 3);
+    M(3, r) = 0.0;
+  }
+  M(3, 3) = 1.0;
+}
+
 /** X_WC = X_WP * X_PJ * motion(j, q), in plain scalar arithmetic on the 3x3 rotations and
  *  translations (the same products as the Isometry3d expression, which Eigen evaluates through
  *  4x4 blocks and, at -O2, out-of-line calls: this is about 3 times faster). */
 void childPose(const Eigen::Isometry3d& X_WP, const Joint& j, double q, Eigen::Isometry3d& X_WC) {
+  // X_WC = X_WP X_PC, each entry written once (X_WP is another link's pose: no aliasing).
+  const Eigen::Matrix4d& P = X_WP.matrix();
+  Eigen::Matrix4d& M = X_WC.matrix();
   const Eigen::Matrix3d& R_PJ = j.X_PJ.linear();
   Eigen::Matrix3d R_PC;                         // R_PJ * R(q)
   Eigen::Vector3d p_PC = j.X_PJ.translation();  // p_PJ (+ R_PJ a q for a prismatic joint)
@@ -64,16 +76,12 @@ void childPose(const Eigen::Isometry3d& X_WP, const Joint& j, double q, Eigen::I
       // R e_j = c e_j - s' e_i, where s' = a_k s.
       const int k = ax, i = (k + 1) % 3, jj = (k + 2) % 3;
       const double sk = a[k] * s, one = c + v * a[k] * a[k];
-      const Eigen::Matrix4d& P = X_WP.matrix();
-      Eigen::Matrix4d& M = X_WC.matrix();
       for (int r = 0; r < 3; ++r) {
         M(r, k) = P(r, k) * one;
         M(r, i) = P(r, i) * c + P(r, jj) * sk;
         M(r, jj) = P(r, jj) * c - P(r, i) * sk;
-        M(r, 3) = P(r, 0) * p_PC[0] + P(r, 1) * p_PC[1] + P(r, 2) * p_PC[2] + P(r, 3);
-        M(3, r) = 0.0;
       }
-      M(3, 3) = 1.0;
+      poseRest(P, p_PC, M);
       return;
     }
     double R[3][3];
@@ -94,16 +102,10 @@ void childPose(const Eigen::Isometry3d& X_WP, const Joint& j, double q, Eigen::I
     R_PC = R_PJ;
     if (j.type == JointType::Prismatic) p_PC += R_PJ * (j.axis_J * q);
   }
-  // X_WC = X_WP X_PC, each entry written once (X_WP is another link's pose: no aliasing).
-  const Eigen::Matrix4d& P = X_WP.matrix();
-  Eigen::Matrix4d& M = X_WC.matrix();
-  for (int r = 0; r < 3; ++r) {
+  for (int r = 0; r < 3; ++r)
     for (int k = 0; k < 3; ++k)
       M(r, k) = P(r, 0) * R_PC(0, k) + P(r, 1) * R_PC(1, k) + P(r, 2) * R_PC(2, k);
-    M(r, 3) = P(r, 0) * p_PC[0] + P(r, 1) * p_PC[1] + P(r, 2) * p_PC[2] + P(r, 3);
-    M(3, r) = 0.0;
-  }
-  M(3, 3) = 1.0;
+  poseRest(P, p_PC, M);
 }
 
 }  // namespace

@@ -194,6 +194,14 @@ std::size_t rootsRecursive(Coeffs p, double a, double b, double* roots) {
   return static_cast<std::size_t>(std::unique(roots, roots + n) - roots);
 }
 
+/** The real roots of p' in [a, b] (none when p has degree < 2: p' is constant), ascending,
+ *  into out (room for rootCapacity(p.degree()) values); returns their count. */
+std::size_t criticalPointsOf(Coeffs p, double a, double b, double* out) {
+  if (p.degree() < 2) return 0;
+  Scratch<double> d(p.n - 1);
+  return rootsRecursive(derivativeOf(p, d.data()), a, b, out);
+}
+
 void checkInterval(const char* fn, double a, double b) {
   if (!std::isfinite(a) || !std::isfinite(b) || a > b) {
     throw std::invalid_argument(std::string(fn) + "(): interval [" + num(a) + ", " + num(b) +
@@ -248,11 +256,8 @@ std::vector<double> Polynomial::realRoots(double a, double b) const {
 
 void Polynomial::appendCriticalPoints(double a, double b, std::vector<double>& out) const {
   checkInterval("Polynomial::appendCriticalPoints", a, b);
-  if (degree() < 2) return;
-  Scratch<double> d(coefficients_.size() - 1);
-  const Coeffs dp = derivativeOf(coeffsOf(*this), d.data());
-  Scratch<double> roots(rootCapacity(dp.degree()));
-  const std::size_t n = rootsRecursive(dp, a, b, roots.data());
+  Scratch<double> roots(rootCapacity(degree()));
+  const std::size_t n = criticalPointsOf(coeffsOf(*this), a, b, roots.data());
   out.insert(out.end(), roots.data(), roots.data() + n);
 }
 
@@ -262,10 +267,7 @@ Extrema Polynomial::extrema(double a, double b) const {
   Scratch<double> candidates(rootCapacity(degree()) + 2);
   std::size_t n = 0;
   candidates[n++] = a;
-  if (degree() >= 2) {
-    Scratch<double> d(coefficients_.size() - 1);
-    n += rootsRecursive(derivativeOf(coeffsOf(*this), d.data()), a, b, candidates.data() + n);
-  }
+  n += criticalPointsOf(coeffsOf(*this), a, b, candidates.data() + n);
   candidates[n++] = b;
   std::sort(candidates.data(), candidates.data() + n);
   Extrema e;

@@ -153,6 +153,11 @@ BodyDistance meshDistanceFcl(const BodyGeometry& a, const Eigen::Isometry3d& X_W
 
 namespace {
 
+/** The body's hull as GJK and hullSupport() read it. */
+GjkHull gjkHull(const BodyGeometry& g) {
+  return {&g.hull_vertices, &g.hull_offsets, &g.hull_neighbours};
+}
+
 /** max over the body's hull vertices v of u_W . (X v): u_W . p + max (R^T u_W) . v, every
  *  vertex looked at. NaN when there is no vertex or u_W or X is not finite (maxDot() skips NaN
  *  products). */
@@ -196,9 +201,8 @@ HullGap hullGap(const BodyGeometry& a, const Eigen::Isometry3d& X_WA, const Body
   // Our GJK (hull_gjk.h) climbs the hulls' edges for its support points and starts from the
   // pair's last direction; FCL's (libccd) scans every vertex on each support query. FCL's
   // answers when ours does not converge.
-  const GjkResult g = gjkHullDistance({&a.hull_vertices, &a.hull_offsets, &a.hull_neighbours}, X_WA,
-                                      {&b.hull_vertices, &b.hull_offsets, &b.hull_neighbours}, X_WB,
-                                      toward, kGjkTolerance, start);
+  const GjkResult g =
+      gjkHullDistance(gjkHull(a), X_WA, gjkHull(b), X_WB, toward, kGjkTolerance, start);
   double distance = 0;
   if (g.status == GjkResult::Status::Failed) {
     fcl::DistanceRequestd req(true);  // with the nearest points
@@ -285,10 +289,8 @@ double facingVertexDistance(const BodyGeometry& a, const Eigen::Isometry3d& X_WA
   Eigen::Vector3d toward = X_WB * b.sphere_center - X_WA * a.sphere_center;
   if (!(toward.squaredNorm() > 0)) toward = Eigen::Vector3d::UnitX();
   // Any two vertices give an upper bound: the hull climbs' ends are as good as the scan's.
-  const int ia = hullSupport({&a.hull_vertices, &a.hull_offsets, &a.hull_neighbours}, X_WA, toward,
-                             start ? (*start)[0] : -1);
-  const int ib = hullSupport({&b.hull_vertices, &b.hull_offsets, &b.hull_neighbours}, X_WB, -toward,
-                             start ? (*start)[1] : -1);
+  const int ia = hullSupport(gjkHull(a), X_WA, toward, start ? (*start)[0] : -1);
+  const int ib = hullSupport(gjkHull(b), X_WB, -toward, start ? (*start)[1] : -1);
   if (start) *start = {ia, ib};
   return (X_WA * a.hull_vertices[static_cast<std::size_t>(ia)] -
           X_WB * b.hull_vertices[static_cast<std::size_t>(ib)])
