@@ -132,6 +132,16 @@ Plan::Plan(std::string robot, std::vector<std::string> joint_names,
         [](const PlanWaypoint& w, std::size_t j) { return w.p_WB[static_cast<Eigen::Index>(j)]; },
         [](const PlanWaypoint& w, std::size_t j) { return w.v_WB[static_cast<Eigen::Index>(j)]; },
         c));
+  const std::size_t splines = n + 3;
+  interval_coefficients_.assign((waypoints_.size() - 1) * splines * 4, 0.0);
+  for (std::size_t s = 0; s < splines; ++s) {
+    const std::vector<Polynomial>& pieces = s < n ? joints_[s].pieces() : base_[s - n].pieces();
+    for (std::size_t k = 0; k < pieces.size(); ++k) {
+      const std::vector<double>& c = pieces[k].coefficients();
+      if (c.size() > 4) throw std::logic_error("Plan(): a Hermite piece of degree > 3");
+      std::copy(c.begin(), c.end(), interval_coefficients_.begin() + (k * splines + s) * 4);
+    }
+  }
   for (std::size_t k = 0; k + 1 < waypoints_.size(); ++k) {
     const PlanWaypoint &a = waypoints_[k], &b = waypoints_[k + 1];
     const double angle = a.R_WB.angularDistance(b.R_WB);
@@ -172,24 +182,30 @@ void Plan::state(double t, PlanState& s) const {
   const std::size_t k = intervalIndex(t);
   const PlanWaypoint &a = waypoints_[k], &b = waypoints_[k + 1];
   const bool inside = t >= startTime() && t <= endTime();
-  for (std::size_t i = 0; i < n; ++i) {
+  // Horner's rule on the padded cubic: the same operations as Polynomial::value() and slope()
+  // on the trimmed coefficients (a leading zero contributes 0 * t + 0 = 0 exactly, t - a.t >= 0).
+  const double* c = interval_coefficients_.data() + k * (n + 3) * 4;
+  const double x = t - a.t;
+  auto value = [x](const double* p) { return ((p[3] * x + p[2]) * x + p[1]) * x + p[0]; };
+  auto slope = [x](const double* p) { return (p[3] * 3.0 * x + p[2] * 2.0) * x + p[1]; };
+  for (std::size_t i = 0; i < n; ++i, c += 4) {
     const auto e = static_cast<Eigen::Index>(i);
     if (inside) {
-      s.q[e] = joints_[i].pieces()[k].value(t - a.t);
-      s.qdot[e] = joints_[i].pieces()[k].slope(t - a.t);
+      s.q[e] = value(c);
+      s.qdot[e] = slope(c);
     } else {
       s.q[e] = joints_[i].value(t);  // held at the end value
       s.qdot[e] = 0.0;
     }
   }
   Eigen::Vector3d p;
-  for (std::size_t c = 0; c < 3; ++c) {
-    const auto e = static_cast<Eigen::Index>(c);
+  for (std::size_t d = 0; d < 3; ++d, c += 4) {
+    const auto e = static_cast<Eigen::Index>(d);
     if (inside) {  // the base splines have the waypoint times as knots too
-      p[e] = base_[c].pieces()[k].value(t - a.t);
-      s.v_WB[e] = base_[c].pieces()[k].slope(t - a.t);
+      p[e] = value(c);
+      s.v_WB[e] = slope(c);
     } else {
-      p[e] = base_[c].value(t);
+      p[e] = base_[d].value(t);
       s.v_WB[e] = 0.0;
     }
   }

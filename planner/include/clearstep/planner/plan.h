@@ -158,6 +158,11 @@ class Plan {
   /** Per waypoint interval: the base's angular velocity in W, rad/s (what state() reports
    *  inside it; constant over the interval, the slerp's). */
   std::vector<Eigen::Vector3d> angular_velocity_;
+  /** The coefficients of every joint and base spline's piece, interval by interval: interval
+   *  k, spline s (joints, then base x, y, z) at [(k * splines + s) * 4], ascending, padded with
+   *  zeros (the Hermite pieces are cubic at most). What state() reads: the 33 pieces of one
+   *  interval are adjacent instead of in 33 separately allocated polynomials. */
+  std::vector<double> interval_coefficients_;
   std::size_t intervalIndex(double t) const;
 };
 
