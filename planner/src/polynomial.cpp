@@ -261,6 +261,15 @@ void Polynomial::appendCriticalPoints(double a, double b, std::vector<double>& o
   out.insert(out.end(), roots.data(), roots.data() + n);
 }
 
+void Polynomial::appendSlopeCriticalPoints(double a, double b, std::vector<double>& out) const {
+  checkInterval("Polynomial::appendSlopeCriticalPoints", a, b);
+  if (degree() < 3) return;  // p' of degree < 2 has no critical points
+  Scratch<double> d(coefficients_.size() - 1), roots(rootCapacity(degree()));
+  const Coeffs p = coeffsOf(*this);
+  const std::size_t n = criticalPointsOf(derivativeOf(p, d.data()), a, b, roots.data());
+  out.insert(out.end(), roots.data(), roots.data() + n);
+}
+
 Extrema Polynomial::extrema(double a, double b) const {
   checkInterval("Polynomial::extrema", a, b);
   // a, the real roots of p' in [a, b], b; on the stack for low degrees.

@@ -80,7 +80,7 @@ TEST(Polynomial, CriticalPointsAreTheDerivativesRootsBitForBit) {
   // vector held. Products of known factors make the roots fall inside the interval.
   std::mt19937 rng(31);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  int with_roots = 0;
+  int with_roots = 0, with_slope_roots = 0;
   for (int trial = 0; trial < 300; ++trial) {
     std::vector<double> c(static_cast<std::size_t>(1 + trial % 7));
     for (double& x : c) x = u(rng);
@@ -95,10 +95,19 @@ TEST(Polynomial, CriticalPointsAreTheDerivativesRootsBitForBit) {
     }
     EXPECT_EQ(out, expected) << "trial " << trial;
     with_roots += out.size() > 1 ? 1 : 0;
+    // The critical points of p' (the joint velocity limits' extrema): those of derivative().
+    std::vector<double> slope_out{7.0}, slope_expected{7.0};
+    p.appendSlopeCriticalPoints(a, b, slope_out);
+    p.derivative().appendCriticalPoints(a, b, slope_expected);
+    EXPECT_EQ(slope_out, slope_expected) << "trial " << trial;
+    with_slope_roots += slope_out.size() > 1 ? 1 : 0;
   }
   EXPECT_GT(with_roots, 100);
+  EXPECT_GT(with_slope_roots, 80);
   std::vector<double> out;
   EXPECT_THROW(Polynomial({1.0, 2.0, 3.0}).appendCriticalPoints(1.0, 0.0, out),
+               std::invalid_argument);
+  EXPECT_THROW(Polynomial({1.0, 2.0, 3.0, 4.0}).appendSlopeCriticalPoints(1.0, 0.0, out),
                std::invalid_argument);
 }
 

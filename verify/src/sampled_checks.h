@@ -131,7 +131,9 @@ std::vector<Stretch> violatingStretches(const std::vector<double>& t,
 class PieceCriticalPoints {
  public:
   PieceCriticalPoints() = default;
-  explicit PieceCriticalPoints(const PiecewisePolynomial& f);
+  /** With `of_slope`, the critical points of f' instead (the real roots of each piece's second
+   *  derivative, Polynomial::appendSlopeCriticalPoints(): those of f.derivative(1)). */
+  explicit PieceCriticalPoints(const PiecewisePolynomial& f, bool of_slope = false);
   std::size_t numPieces() const { return offset_.empty() ? 0 : offset_.size() - 1; }
   /** Piece i's critical points: [begin(i), end(i)). No index check. */
   const double* begin(std::size_t i) const { return roots_.data() + offset_[i]; }

@@ -25,50 +25,62 @@ struct Candidate {
   double value = 0;
 };
 
-/** Values of f at every knot and at every critical point of every piece (the real roots of the
- *  piece's derivative), sorted by time. `extrema` counts them. On each piece the largest and
- *  smallest values lie among these, so no sample inside the knots goes beyond them. */
-std::vector<Candidate> criticalCandidates(const PiecewisePolynomial& f,
+/** f (slope false) or f' (slope true) at local time tau of piece p: Polynomial::slope() is
+ *  derivative().value() bit for bit, so f' needs no derivative polynomials. */
+double pieceValue(const Polynomial& p, double tau, bool slope) {
+  return slope ? p.slope(tau) : p.value(tau);
+}
+
+/** Values of f (or f') at every knot and at every critical point of every piece (cp: the real
+ *  roots of the piece's derivative, or of its second derivative for f'), in the order
+ *  stableSortByTime() sorts. `extrema` counts them. On each piece the largest and smallest
+ *  values lie among these, so no sample inside the knots goes beyond them. */
+std::vector<Candidate> criticalCandidates(const PiecewisePolynomial& f, bool slope,
                                           const PieceCriticalPoints& cp, std::size_t& extrema) {
   const std::vector<double>& knots = f.knots();
   std::vector<Candidate> critical;
-  std::size_t most = 0;  // 2 knots and at most degree - 1 critical points per piece
-  for (const Polynomial& p : f.pieces())
-    most += 2 + static_cast<std::size_t>(std::max(p.degree() - 1, 0));
-  critical.reserve(most);
+  critical.reserve(4 * f.numPieces());  // 2 knots per piece and (cubic) at most 2 roots
   for (std::size_t k = 0; k < f.numPieces(); ++k) {
     const Polynomial& p = f.pieces()[k];
     const double h = knots[k + 1] - knots[k];
-    critical.push_back({knots[k], p.value(0.0)});
-    critical.push_back({knots[k + 1], p.value(h)});
+    critical.push_back({knots[k], pieceValue(p, 0.0, slope)});
+    critical.push_back({knots[k + 1], pieceValue(p, h, slope)});
     extrema += 2;
     for (const double* tau = cp.begin(k); tau != cp.end(k); ++tau) {
-      critical.push_back({knots[k] + *tau, p.value(*tau)});
+      critical.push_back({knots[k] + *tau, pieceValue(p, *tau, slope)});
       ++extrema;
     }
   }
-  std::stable_sort(critical.begin(), critical.end(),
-                   [](const Candidate& a, const Candidate& b) { return a.t < b.t; });
   return critical;
 }
 
-/** The critical candidates merged with f's values at the samples, sorted by time. */
-std::vector<Candidate> withSamples(const PiecewisePolynomial& f,
+void stableSortByTime(std::vector<Candidate>& c) {
+  std::stable_sort(c.begin(), c.end(),
+                   [](const Candidate& a, const Candidate& b) { return a.t < b.t; });
+}
+
+/** The critical candidates (sorted) merged with f's (or f''s) values at the samples, sorted
+ *  by time. */
+std::vector<Candidate> withSamples(const PiecewisePolynomial& f, bool slope,
                                    const std::vector<Candidate>& critical,
                                    const std::vector<double>& samples) {
   const std::vector<double>& knots = f.knots();
   // The samples (sorted) with a moving piece index instead of a search per sample: the same
-  // piece and local time as f.value(t) for t inside the knots.
+  // piece and local time as f.value(t) for t inside the knots. Outside, the end values are
+  // held (f' too: the end slopes, as f.derivative().value(t) holds them).
   std::vector<Candidate> at_samples;
   at_samples.reserve(samples.size());
   std::size_t piece = 0;
   for (double t : samples) {
     if (t < knots.front() || t > knots.back()) {
-      at_samples.push_back({t, f.value(t)});
+      const bool before = t < knots.front();
+      const Polynomial& p = before ? f.pieces().front() : f.pieces().back();
+      const double h = knots.back() - knots[knots.size() - 2];
+      at_samples.push_back({t, pieceValue(p, before ? 0.0 : h, slope)});
       continue;
     }
     while (piece + 1 < f.numPieces() && knots[piece + 1] <= t) ++piece;
-    at_samples.push_back({t, f.pieces()[piece].value(t - knots[piece])});
+    at_samples.push_back({t, pieceValue(f.pieces()[piece], t - knots[piece], slope)});
   }
   // Samples before critical points at equal times, as a stable sort of samples then critical
   // points would order them.
@@ -109,22 +121,25 @@ void appendStretches(const std::vector<Candidate>& c, const std::vector<double>&
   }
 }
 
-/** Checks f against a limit: excess_of(value) is how far a value is beyond it. The samples are
- *  evaluated only when some critical candidate's excess exceeds kClearOfLimit or a sample lies
- *  outside the knots; otherwise no sample can be a violation and the result is the same. */
+/** Checks f (or f' when `slope`) against a limit: excess_of(value) is how far a value is
+ *  beyond it; cp holds the critical points of the function checked. The samples are evaluated
+ *  (and the candidates sorted) only when some critical candidate's excess exceeds
+ *  kClearOfLimit or a sample lies outside the knots; otherwise no sample can be a violation
+ *  and the result is the same. */
 template <class Excess>
-void checkFunction(const PiecewisePolynomial& f, const PieceCriticalPoints& cp,
+void checkFunction(const PiecewisePolynomial& f, bool slope, const PieceCriticalPoints& cp,
                    const std::vector<double>& samples, std::size_t& extrema, Excess excess_of,
                    CheckKind kind, const std::string& joint, const std::string& unit,
                    const std::string& limit_text, VerificationReport& report) {
-  const std::vector<Candidate> critical = criticalCandidates(f, cp, extrema);
+  std::vector<Candidate> critical = criticalCandidates(f, slope, cp, extrema);
   const bool inside = samples.empty() ||
                       (samples.front() >= f.knots().front() && samples.back() <= f.knots().back());
   if (inside && std::all_of(critical.begin(), critical.end(), [&](const Candidate& c) {
         return excess_of(c.value) <= kClearOfLimit;
       }))
     return;
-  const std::vector<Candidate> c = withSamples(f, critical, samples);
+  stableSortByTime(critical);
+  const std::vector<Candidate> c = withSamples(f, slope, critical, samples);
   std::vector<double> excess(c.size());
   for (std::size_t k = 0; k < c.size(); ++k) excess[k] = excess_of(c[k].value);
   appendStretches(c, excess, kind, joint, unit, limit_text, report);
@@ -132,13 +147,16 @@ void checkFunction(const PiecewisePolynomial& f, const PieceCriticalPoints& cp,
 
 }  // namespace
 
-PieceCriticalPoints::PieceCriticalPoints(const PiecewisePolynomial& f) {
+PieceCriticalPoints::PieceCriticalPoints(const PiecewisePolynomial& f, bool of_slope) {
   const std::vector<double>& knots = f.knots();
   offset_.reserve(f.numPieces() + 1);
   offset_.push_back(0);
   for (std::size_t i = 0; i < f.numPieces(); ++i) {
     const Polynomial& p = f.pieces()[i];
-    p.appendCriticalPoints(0.0, knots[i + 1] - knots[i], roots_);
+    if (of_slope)
+      p.appendSlopeCriticalPoints(0.0, knots[i + 1] - knots[i], roots_);
+    else
+      p.appendCriticalPoints(0.0, knots[i + 1] - knots[i], roots_);
     offset_.push_back(roots_.size());
   }
 }
@@ -173,16 +191,15 @@ void checkJointLimits(const Plan& plan, const RobotModel& model, const PlanModel
     if (lim.has_position_limits) {
       ++position_joints;
       checkFunction(
-          plan.joint(i), joint_critical[i], samples, position_extrema,
+          plan.joint(i), false, joint_critical[i], samples, position_extrema,
           [&](double v) { return std::max(v - lim.upper, lim.lower - v); },
           CheckKind::JointPosition, joint.name, prismatic ? "m" : "rad",
           "the limits [" + num(lim.lower) + ", " + num(lim.upper) + "]", report);
     }
     if (lim.velocity > 0) {
       ++velocity_joints;
-      const PiecewisePolynomial velocity = plan.joint(i).derivative(1);
       checkFunction(
-          velocity, PieceCriticalPoints(velocity), samples, velocity_extrema,
+          plan.joint(i), true, PieceCriticalPoints(plan.joint(i), true), samples, velocity_extrema,
           [&](double v) { return std::abs(v) - lim.velocity; }, CheckKind::JointVelocity,
           joint.name, prismatic ? "m/s" : "rad/s", "the velocity limit " + num(lim.velocity),
           report);

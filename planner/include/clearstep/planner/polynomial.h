@@ -84,6 +84,11 @@ class Polynomial {
    *  <= 1 (p' constant; realRoots() would throw on the zero polynomial of a constant p).
    *  @throws std::invalid_argument as realRoots() does for a bad interval. */
   void appendCriticalPoints(double a, double b, std::vector<double>& out) const;
+  /** The critical points of p' (the real roots of p'' in [a, b]), ascending, appended to `out`:
+   *  the same values as derivative().appendCriticalPoints(a, b, out), without building p'.
+   *  Nothing for degree <= 2. @throws std::invalid_argument as realRoots() does for a bad
+   *  interval. */
+  void appendSlopeCriticalPoints(double a, double b, std::vector<double>& out) const;
 
   /** The extrema of p over the closed interval [a, b] (a == b allowed): candidates are a, b
    *  and the real roots of p' in [a, b]. @throws std::invalid_argument when a or b is not
