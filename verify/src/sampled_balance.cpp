@@ -114,23 +114,30 @@ BalanceState zmpFromStencil(const RobotModel& model, const std::vector<Eigen::Ve
   // with (x_i, y_i, z_i) link i's CoM in W, L_i its angular momentum about that CoM, the floor
   // at z = 0. Derivation: the ground reaction acting at p has no horizontal moment about p, so
   // Σ (r_i − p) × m_i (a_i − g_W) + Σ L̇_i has zero x and y components, g_W = (0, 0, −g).
+  // a_i = w_plus (after_i - c_i) - w_minus (c_i - before_i): the weights once, no division per
+  // link; the L̇_i enter only summed, so Σ L̇_i = (Σ L_i(after) - Σ L_i(before)) / (h- + h+).
+  const double span = h_minus + h_plus;
+  const double w_plus = 2.0 / (h_plus * span), w_minus = 2.0 / (h_minus * span);
   BalanceState b;
   double sx = 0, sy = 0, mass = 0;
-  Eigen::Vector3d com = Eigen::Vector3d::Zero();
+  Eigen::Vector3d com = Eigen::Vector3d::Zero(), L_after = com, L_before = com;
   for (std::size_t l = 0; l < model.links().size(); ++l) {
     const double m = model.links()[l].inertial.mass;
     const Eigen::Vector3d a =
-        2.0 * ((after.p_com[l] - c.p_com[l]) / h_plus - (c.p_com[l] - before.p_com[l]) / h_minus) /
-        (h_minus + h_plus);
-    const Eigen::Vector3d dL = (after.L[l] - before.L[l]) / (h_minus + h_plus);
+        w_plus * (after.p_com[l] - c.p_com[l]) - w_minus * (c.p_com[l] - before.p_com[l]);
     const Eigen::Vector3d& r = p_t[l];
     const double fz = m * (a.z() + kGravity);
     b.vertical_force += fz;
-    sx += fz * r.x() - m * r.z() * a.x() - dL.y();
-    sy += fz * r.y() - m * r.z() * a.y() + dL.x();
+    sx += fz * r.x() - m * r.z() * a.x();
+    sy += fz * r.y() - m * r.z() * a.y();
+    L_after += after.L[l];
+    L_before += before.L[l];
     mass += m;
     com += m * r;
   }
+  const Eigen::Vector3d dL = (L_after - L_before) / span;
+  sx -= dL.y();
+  sy += dL.x();
   if (!(mass > 0))
     throw std::invalid_argument("balanceAt(): model '" + model.name() + "' has zero total mass");
   b.p_WCm = com / mass;
