@@ -185,11 +185,11 @@ void legFrames(const RobotModel& model, const LegData& leg, const Eigen::Isometr
   out.X_WPath.resize(leg.path.size());
   for (std::size_t pi = 0; pi < leg.path.size(); ++pi) {
     const Joint& j = jointAt(model, leg.path[pi]);
-    X = X * j.X_PJ;
+    X = composePoses(X, j.X_PJ);
     if (j.type != JointType::Fixed) {
       axis[k] = X.linear() * j.axis_J;
       origin[k] = X.translation();
-      X = X * jointMotion(j, q[k]);
+      X = composePoses(X, jointMotion(j, q[k]));
       ++k;
     }
     out.X_WPath[pi] = X;

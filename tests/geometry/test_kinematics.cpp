@@ -183,6 +183,31 @@ TEST(Kinematics, MatchesIsometryCompositionOnRandomChains) {
   }
 }
 
+TEST(Kinematics, ComposePosesAndTransformPointAreEigensProductsBitForBit) {
+  // Oracle: Eigen's own Isometry3d products on random poses (random unit quaternions, and
+  // rotations with exact zeros and ones, as URDF joints have).
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  auto pose = [&](int kind) {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    if (kind == 0)
+      X.linear() = Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized().matrix();
+    else if (kind == 1)
+      X.linear() = Eigen::AngleAxisd(u(rng), Eigen::Vector3d::Unit(rng() % 3)).matrix();
+    X.translation() = Eigen::Vector3d(u(rng), u(rng), u(rng));
+    return X;
+  };
+  for (int trial = 0; trial < 300; ++trial) {
+    const Eigen::Isometry3d A = pose(trial % 3), B = pose((trial / 3) % 3);
+    const Eigen::Isometry3d C = composePoses(A, B), E = A * B;
+    for (int k = 0; k < 16; ++k)
+      EXPECT_EQ(C.data()[k], E.data()[k]) << "trial " << trial << " entry " << k;
+    const Eigen::Vector3d p(u(rng), u(rng), u(rng));
+    const Eigen::Vector3d q = transformPoint(A, p), e = A * p;
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(q[k], e[k]) << "trial " << trial;
+  }
+}
+
 TEST(Kinematics, SubsetRejectsAnUnorderedOrOpenJointList) {
   const RobotModel m = testArm();
   const Eigen::VectorXd q = m.zeroConfiguration();

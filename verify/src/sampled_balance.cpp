@@ -52,10 +52,17 @@ void posesAndSpins(PoseEvaluator& pe, const RobotModel& model, double t,
 /** Each link's angular momentum about its own CoM, in W: R I R^T ω, kg m^2/s. */
 void angularMomenta(const RobotModel& model, const std::vector<Eigen::Isometry3d>& X_WL,
                     const std::vector<Eigen::Vector3d>& w_WL, std::vector<Eigen::Vector3d>& L) {
+  // In plain scalars on the pose's storage (Eigen's products on the 4x4's rotation block are
+  // out-of-line calls at -O2): u = R^T w, v = I u, L = R v, each a left-to-right sum.
   L.resize(model.links().size());
   for (std::size_t l = 0; l < L.size(); ++l) {
-    const Eigen::Matrix3d R = X_WL[l].linear();
-    L[l] = R * (model.links()[l].inertial.I_Cm_L * (R.transpose() * w_WL[l]));
+    const double* R = X_WL[l].data();  // column-major 4x4: R(r, c) at [4 c + r]
+    const Eigen::Matrix3d& I = model.links()[l].inertial.I_Cm_L;
+    const Eigen::Vector3d& w = w_WL[l];
+    double u[3], v[3];
+    for (int c = 0; c < 3; ++c) u[c] = R[4 * c] * w[0] + R[4 * c + 1] * w[1] + R[4 * c + 2] * w[2];
+    for (int r = 0; r < 3; ++r) v[r] = I(r, 0) * u[0] + I(r, 1) * u[1] + I(r, 2) * u[2];
+    for (int r = 0; r < 3; ++r) L[l][r] = R[r] * v[0] + R[4 + r] * v[1] + R[8 + r] * v[2];
   }
 }
 
@@ -194,7 +201,7 @@ void soleCorners(const RobotModel& model, const RobotProfile& profile,
   out.clear();
   auto add = [&](const LegProfile& leg) {
     const Eigen::Isometry3d X_WS =
-        X_WL.at(static_cast<std::size_t>(model.linkIndex(leg.foot_link))) * leg.X_FS;
+        composePoses(X_WL.at(static_cast<std::size_t>(model.linkIndex(leg.foot_link))), leg.X_FS);
     const double w = 0.5 * profile.sole_width;
     for (const Eigen::Vector3d& c :
          {Eigen::Vector3d(profile.toe_length, w, 0), Eigen::Vector3d(profile.toe_length, -w, 0),

@@ -127,7 +127,7 @@ class StanceCheck final : public SampleConsumer {
   /** Height, tilt and slide of the interval's stance soles at times[i] from the poses there. */
   void measure(StanceInterval& s, std::size_t i, const std::vector<Eigen::Isometry3d>& X_WL) {
     for (std::size_t f = 0; f < s.legs.size(); ++f) {
-      const Eigen::Isometry3d X_WS = X_WL[s.foot[f]] * s.legs[f]->X_FS;
+      const Eigen::Isometry3d X_WS = composePoses(X_WL[s.foot[f]], s.legs[f]->X_FS);
       std::array<Eigen::Vector2d, 5> pts;
       pts[0] = X_WS.translation().head<2>();
       for (std::size_t c = 0; c < 4; ++c) pts[c + 1] = (X_WS * corners_S_[c]).head<2>();

@@ -25,6 +25,28 @@ inline Eigen::Vector3d transformPoint(const Eigen::Isometry3d& X, const Eigen::V
           m[2] * p[0] + m[6] * p[1] + m[10] * p[2] + m[14]};
 }
 
+/** A * B, for hot loops: the same value as Eigen's Isometry3d * Isometry3d, bit for bit, in
+ *  plain scalars that the compiler inlines (Eigen's product is an out-of-line call at -O2,
+ *  about three times slower). Each entry of rows 0 and 1 is the left-to-right sum of its three
+ *  products (Eigen 3.4's SSE2 packet of two rows), each entry of row 2 is p0 + (p1 + p2) (its
+ *  scalar remainder); the translation adds A's at the end. Tested against Eigen. */
+inline Eigen::Isometry3d composePoses(const Eigen::Isometry3d& A, const Eigen::Isometry3d& B) {
+  const double* a = A.data();  // column-major 4x4: entry (r, c) at [4 c + r]
+  const double* b = B.data();
+  Eigen::Isometry3d X;
+  double* x = X.data();
+  for (int c = 0; c < 4; ++c) {
+    const double b0 = b[4 * c], b1 = b[4 * c + 1], b2 = b[4 * c + 2];
+    x[4 * c] = a[0] * b0 + a[4] * b1 + a[8] * b2;
+    x[4 * c + 1] = a[1] * b0 + a[5] * b1 + a[9] * b2;
+    x[4 * c + 2] = a[2] * b0 + (a[6] * b1 + a[10] * b2);
+    x[4 * c + 3] = 0.0;
+  }
+  for (int r = 0; r < 3; ++r) x[12 + r] += a[12 + r];
+  x[15] = 1.0;
+  return X;
+}
+
 /** X_WL for every link, indexed like RobotModel::links().
  *  @throws std::invalid_argument when q has the wrong size or a non-finite entry. */
 std::vector<Eigen::Isometry3d> forwardKinematics(const RobotModel& model,
