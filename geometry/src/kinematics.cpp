@@ -57,24 +57,16 @@ void childPose(const Eigen::Isometry3d& X_WP, const Joint& j, double q, Eigen::I
     // Rodrigues: R(q) = c I + s [a]x + (1 - c) a a^T.
     const double c = std::cos(q), s = std::sin(q), v = 1.0 - c;
     const Eigen::Vector3d& a = j.axis_J;
-    // R_PJ is often exactly the identity (URDF joints without rpy): then the product is R
-    // itself (1 r + 0 s + 0 u = r in floating point up to the sign of a zero).
-    const bool identity = R_PJ(0, 0) == 1.0 && R_PJ(1, 1) == 1.0 && R_PJ(2, 2) == 1.0 &&
-                          R_PJ(0, 1) == 0.0 && R_PJ(0, 2) == 0.0 && R_PJ(1, 0) == 0.0 &&
-                          R_PJ(1, 2) == 0.0 && R_PJ(2, 0) == 0.0 && R_PJ(2, 1) == 0.0;
-    // And the axis is often +-e_k: R(q) then has two zero entries per column, and the product
-    // with the parent's rotation needs four of its nine columns' products. The same values as
-    // the general path below (the products with R's zero entries add only signed zeros, and
-    // Rodrigues' diagonal entry on the axis is c + (1 - c), not always exactly 1), up to the
-    // sign of a zero.
-    const int ax = a.y() == 0.0 && a.z() == 0.0   ? 0
-                   : a.x() == 0.0 && a.z() == 0.0 ? 1
-                   : a.x() == 0.0 && a.y() == 0.0 ? 2
-                                                  : -1;
-    if (identity && ax >= 0 && std::abs(a[ax]) == 1.0) {
-      // About e_k (k = ax), with (k, i, j) cyclic: R e_k = e_k, R e_i = c e_i + s' e_j,
+    // The axis is often +-e_k with R_PJ exactly the identity (URDF joints without rpy; the
+    // model marks them, Joint::aligned_axis): R(q) then has two zero entries per column, and
+    // the product with the parent's rotation needs four of its nine columns' products. The
+    // same values as the general path below (the products with R's zero entries add only
+    // signed zeros, and Rodrigues' diagonal entry on the axis is c + (1 - c), not always
+    // exactly 1), up to the sign of a zero.
+    if (j.aligned_axis >= 0) {
+      // About e_k (k = aligned_axis), with (k, i, j) cyclic: R e_k = e_k, R e_i = c e_i + s' e_j,
       // R e_j = c e_j - s' e_i, where s' = a_k s.
-      const int k = ax, i = (k + 1) % 3, jj = (k + 2) % 3;
+      const int k = j.aligned_axis, i = (k + 1) % 3, jj = (k + 2) % 3;
       const double sk = a[k] * s, one = c + v * a[k] * a[k];
       for (int r = 0; r < 3; ++r) {
         M(r, k) = P(r, k) * one;
@@ -84,6 +76,11 @@ void childPose(const Eigen::Isometry3d& X_WP, const Joint& j, double q, Eigen::I
       poseRest(P, p_PC, M);
       return;
     }
+    // R_PJ exactly the identity: the product is R itself (1 r + 0 s + 0 u = r in floating point
+    // up to the sign of a zero).
+    const bool identity = R_PJ(0, 0) == 1.0 && R_PJ(1, 1) == 1.0 && R_PJ(2, 2) == 1.0 &&
+                          R_PJ(0, 1) == 0.0 && R_PJ(0, 2) == 0.0 && R_PJ(1, 0) == 0.0 &&
+                          R_PJ(1, 2) == 0.0 && R_PJ(2, 0) == 0.0 && R_PJ(2, 1) == 0.0;
     double R[3][3];
     R[0][0] = c + v * a.x() * a.x();
     R[1][1] = c + v * a.y() * a.y();

@@ -149,6 +149,13 @@ RobotModel::RobotModel(std::string name, std::vector<Link> links, std::vector<Jo
     links[static_cast<std::size_t>(j.child_link)].parent_joint = static_cast<int>(k);
     links[static_cast<std::size_t>(j.parent_link)].child_joints.push_back(static_cast<int>(k));
     joint_index_.emplace(j.name, static_cast<int>(k));
+    const Eigen::Matrix3d& R = j.X_PJ.linear();
+    const Eigen::Vector3d& a = j.axis_J;
+    j.aligned_axis = -1;
+    if (R == Eigen::Matrix3d::Identity())
+      for (int e = 0; e < 3; ++e)
+        if (std::abs(a[e]) == 1.0 && a[(e + 1) % 3] == 0.0 && a[(e + 2) % 3] == 0.0)
+          j.aligned_axis = e;
     if (j.type == JointType::Fixed) {
       j.q_index = -1;
     } else {

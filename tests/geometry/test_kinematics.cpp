@@ -68,6 +68,35 @@ TEST(RobotModel, TopologicalOrderAndIndices) {
   EXPECT_NEAR(m.totalMass(), 5.7, 1e-12);
 }
 
+TEST(RobotModel, MarksJointsAboutAUnitAxisWithoutJointRotation) {
+  // aligned_axis (what forward kinematics' short path relies on) is derived by the model,
+  // whatever the joint said: -1 for a tilted axis, a rotated joint frame, or an axis off e_k
+  // by one ulp.
+  std::vector<Link> links;
+  for (const char* n : {"base", "a", "b", "c", "d", "e"})
+    links.push_back(massLink(n, 1.0, {0, 0, 0}));
+  Joint tilted =
+      joint("tilted", JointType::Revolute, 1, 3, {0, 0, 0}, Eigen::Vector3d(0, 0.6, 0.8));
+  Joint rotated = joint("rotated", JointType::Revolute, 1, 4, {0, 0, 0}, -Eigen::Vector3d::UnitZ());
+  rotated.X_PJ.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()).matrix();
+  Joint ulp = joint("ulp", JointType::Revolute, 1, 5, {0, 0, 0},
+                    Eigen::Vector3d(0, 1, std::nextafter(0.0, 1.0)));
+  ulp.aligned_axis = 1;  // overwritten
+  std::vector<Joint> joints{
+      joint("x", JointType::Revolute, 0, 1, {0, 0, 0.1}, Eigen::Vector3d::UnitX()),
+      joint("minus_y", JointType::Revolute, 1, 2, {0.2, 0, 0}, -Eigen::Vector3d::UnitY()), tilted,
+      rotated, ulp};
+  const RobotModel m("marks", std::move(links), std::move(joints));
+  auto mark = [&](const char* name) {
+    return m.joints()[static_cast<std::size_t>(m.jointIndex(name))].aligned_axis;
+  };
+  EXPECT_EQ(mark("x"), 0);
+  EXPECT_EQ(mark("minus_y"), 1);
+  EXPECT_EQ(mark("tilted"), -1);
+  EXPECT_EQ(mark("rotated"), -1);
+  EXPECT_EQ(mark("ulp"), -1);
+}
+
 TEST(RobotModel, RejectsBadTrees) {
   auto links = [] {
     return std::vector<Link>{massLink("a", 1, {0, 0, 0}), massLink("b", 1, {0, 0, 0})};

@@ -39,6 +39,10 @@ struct Joint {
   Eigen::Vector3d axis_J = Eigen::Vector3d::UnitX();       ///< unit axis in joint frame
   JointLimits limits;
   int q_index = -1;  ///< position in the configuration vector; -1 for fixed joints
+  /** Set by RobotModel, like q_index: k (0, 1, 2) when the rotation of X_PJ is exactly the
+   *  identity and axis_J is exactly +-e_k, else -1. Forward kinematics then multiplies only the
+   *  parent's columns the rotation mixes (all joints of most URDFs are of this kind). */
+  int aligned_axis = -1;
 };
 
 /** Inertia of a link, in the link frame L. */
