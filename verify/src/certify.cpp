@@ -524,6 +524,15 @@ class Certifier {
       joint_range_.push_back(joint_critical ? RangeExtrema(plan.joint(i), (*joint_critical)[i])
                                             : RangeExtrema(plan.joint(i)));
     for (int c = 0; c < 3; ++c) base_range_.emplace_back(plan.basePosition(c));
+    moving_joints_.resize(cm.links.size());
+    for (std::size_t b = 0; b < cm.links.size(); ++b)
+      for (std::size_t j = 0; j < model.joints().size(); ++j) {
+        if (model.joints()[j].type == JointType::Fixed) continue;  // its excursion is 0
+        const double lever = model.joints()[j].type == JointType::Prismatic
+                                 ? 1.0
+                                 : cm.lever[static_cast<std::size_t>(cm.links[b].link)][j];
+        if (lever != 0) moving_joints_[b].emplace_back(j, lever);
+      }
     acc_.resize(pairs.size());
     for (std::size_t p = 0; p < pairs.size(); ++p)
       if (pairs[p].kind == CheckKind::SelfCollision)
@@ -716,12 +725,7 @@ class Certifier {
     for (std::size_t b = 0; b < cm_.links.size(); ++b) {
       const std::size_t l = static_cast<std::size_t>(cm_.links[b].link);
       double m = base_shift + base_turn * cm_.lever_base[l];
-      for (std::size_t j = 0; j < model_.joints().size(); ++j) {
-        if (excursion_[j] == 0) continue;
-        const double lever =
-            model_.joints()[j].type == JointType::Prismatic ? 1.0 : cm_.lever[l][j];
-        m += excursion_[j] * lever;
-      }
+      for (const auto& [j, lever] : moving_joints_[b]) m += excursion_[j] * lever;
       mu_[b] = m;
     }
   }
@@ -1088,6 +1092,10 @@ class Certifier {
   std::vector<Accumulator> acc_;
   PoseEvaluator pose_;  ///< the plan's state and link poses at the last instant evaluated
   std::vector<double> excursion_, mu_;
+  /** Per link body: the joints that can move it and their lever arms (every prismatic joint
+   *  with lever 1, the revolute and continuous ones on its path with a non-zero lever), in
+   *  joint order: the terms of its motion bound that can be non-zero, in the same order. */
+  std::vector<std::vector<std::pair<std::size_t, double>>> moving_joints_;
   std::vector<ClearanceSample> clearance_;
   std::vector<Violation> undecided_;
   ExactCheckStats exact_;
