@@ -198,10 +198,19 @@ std::vector<Eigen::Vector2d> soleCorners(const RobotModel& model, const RobotPro
 void soleCorners(const RobotModel& model, const RobotProfile& profile,
                  const std::vector<Eigen::Isometry3d>& X_WL, Support support,
                  std::vector<Eigen::Vector2d>& out) {
+  soleCorners(
+      profile,
+      {model.linkIndex(profile.right_leg.foot_link), model.linkIndex(profile.left_leg.foot_link)},
+      X_WL, support, out);
+}
+
+void soleCorners(const RobotProfile& profile, const std::array<int, 2>& foot_links,
+                 const std::vector<Eigen::Isometry3d>& X_WL, Support support,
+                 std::vector<Eigen::Vector2d>& out) {
   out.clear();
-  auto add = [&](const LegProfile& leg) {
+  auto add = [&](const LegProfile& leg, int foot_link) {
     const Eigen::Isometry3d X_WS =
-        composePoses(X_WL.at(static_cast<std::size_t>(model.linkIndex(leg.foot_link))), leg.X_FS);
+        composePoses(X_WL.at(static_cast<std::size_t>(foot_link)), leg.X_FS);
     const double w = 0.5 * profile.sole_width;
     for (const Eigen::Vector3d& c :
          {Eigen::Vector3d(profile.toe_length, w, 0), Eigen::Vector3d(profile.toe_length, -w, 0),
@@ -211,8 +220,8 @@ void soleCorners(const RobotModel& model, const RobotProfile& profile,
       out.emplace_back(p.x(), p.y());
     }
   };
-  if (support != Support::Left) add(profile.right_leg);
-  if (support != Support::Right) add(profile.left_leg);
+  if (support != Support::Left) add(profile.right_leg, foot_links[0]);
+  if (support != Support::Right) add(profile.left_leg, foot_links[1]);
 }
 
 std::vector<Eigen::Vector2d> convexHull2d(std::vector<Eigen::Vector2d> points) {
@@ -296,6 +305,8 @@ void checkBalance(const Plan& plan, const RobotModel& model, const RobotProfile&
   auto spaced = [h_used](double a, double b) {
     return std::abs((b - a) - h_used) <= 1e-9 * h_used;
   };
+  const std::array<int, 2> feet{model.linkIndex(profile.right_leg.foot_link),
+                                model.linkIndex(profile.left_leg.foot_link)};
   PoseEvaluator pe(plan, model, map);
   Instant prev, cur, next;
   bool rolling = false;  // the previous sample used its stencil: prev, cur, next are at t_k-1..k+1
@@ -323,7 +334,7 @@ void checkBalance(const Plan& plan, const RobotModel& model, const RobotProfile&
     }
     for (SampleConsumer* c : consumers) c->sample(t, *X_WL_t);
     const Support sup = plan.support()[plan.supportIndexAt(t)].support;
-    soleCorners(model, profile, *X_WL_t, sup, corners);
+    soleCorners(profile, feet, *X_WL_t, sup, corners);
     convexHull2d(corners, hull);
     BalanceSample s;
     s.t = t;

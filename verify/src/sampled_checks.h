@@ -20,6 +20,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <array>
 #include <functional>
 #include <memory>
 #include <string>
@@ -171,6 +172,11 @@ std::vector<Eigen::Vector2d> soleCorners(const RobotModel& model, const RobotPro
 
 /** Same, writing into `out` (cleared; its storage is reused). */
 void soleCorners(const RobotModel& model, const RobotProfile& profile,
+                 const std::vector<Eigen::Isometry3d>& X_WL, Support support,
+                 std::vector<Eigen::Vector2d>& out);
+
+/** Same, with the right and left foot links' indices given (the name lookups done once). */
+void soleCorners(const RobotProfile& profile, const std::array<int, 2>& foot_links,
                  const std::vector<Eigen::Isometry3d>& X_WL, Support support,
                  std::vector<Eigen::Vector2d>& out);
 

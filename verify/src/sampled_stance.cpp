@@ -232,7 +232,7 @@ void checkKinematics(const Plan& plan, const RobotModel& model, const PlanModelM
     for (std::size_t i = 0; i < plan.targets[k].t.size(); ++i) {
       const std::vector<Eigen::Isometry3d>& X_WL = pe.at(plan.targets[k].t[i]);
       for (std::size_t j : group)
-        X_fk[j][i] = X_WL[static_cast<std::size_t>(link_of[j])] * plan.targets[j].X_LF;
+        X_fk[j][i] = composePoses(X_WL[static_cast<std::size_t>(link_of[j])], plan.targets[j].X_LF);
     }
   }
   std::size_t checked = 0;
