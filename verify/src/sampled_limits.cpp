@@ -32,9 +32,10 @@ double pieceValue(const Polynomial& p, double tau, bool slope) {
 }
 
 /** Values of f (or f') at every knot and at every critical point of every piece (cp: the real
- *  roots of the piece's derivative, or of its second derivative for f'), in the order
- *  stableSortByTime() sorts. `extrema` counts them. On each piece the largest and smallest
- *  values lie among these, so no sample inside the knots goes beyond them. */
+ *  roots of the piece's derivative, or of its second derivative for f'), piece by piece (its
+ *  two knots, then its critical points: stableSortByTime() puts them in time order).
+ *  `extrema` counts them. On each piece the largest and smallest values lie among these, so no
+ *  sample inside the knots goes beyond them. */
 std::vector<Candidate> criticalCandidates(const PiecewisePolynomial& f, bool slope,
                                           const PieceCriticalPoints& cp, std::size_t& extrema) {
   const std::vector<double>& knots = f.knots();
