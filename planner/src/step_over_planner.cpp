@@ -111,6 +111,7 @@ void validateStepOverOptions(const StepOverOptions& o) {
   positive("waist_lowering_step", o.waist_lowering_step);
   nonNegative("min_waist_height", o.min_waist_height);
   nonNegative("swing_fold_max_raise", o.swing_fold_max_raise);
+  nonNegative("shank_collision_max_raise", o.shank_collision_max_raise);
   positive("step_reduction", o.step_reduction);
   nonNegative("sagittal_clearance", o.sagittal_clearance);
   nonNegative("sagittal_buffer", o.sagittal_buffer);
@@ -249,8 +250,9 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
   std::array<double, 2> swing_raise = {0.0, 0.0};  // front, rear (swing_raise_step)
   // StepOverOptions::phase3_waist_lift, lowered in steps when it stretches a Phase 3 leg.
   double lift3 = o.phase3_waist_lift;
-  // StepOverOptions::swing_fold_max_raise: how much higher than its start the waist now starts.
-  double fold_raise = 0;
+  // StepOverOptions::swing_fold_max_raise and shank_collision_max_raise: how much higher than
+  // its start the waist now starts, for each reason.
+  double fold_raise = 0, shank_raise = 0;
   double raise_s_l = s_l;  // the step length the raises belong to
   std::string last_failure;
   for (;;) {
@@ -272,7 +274,7 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
     // Step 11: IK at the two Phase 2 end configurations; lower the waist on failure.
     const double z_start =
         (std::isnan(o.initial_waist_height) ? S.waist_height_eq5 : o.initial_waist_height) +
-        fold_raise;
+        fold_raise + shank_raise;
     double z = z_start;
     Eigen::Vector3d p1, p4, p1p, p4p;
     for (;;) {
@@ -443,6 +445,22 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
                        f.message,
                        "step 11: the swing leg folds past its limits: the waist starts " +
                            fmt(fold_raise) + " m higher"});
+        continue;
+      }
+      // Step 12 decision (StepOverOptions::shank_collision_max_raise): the rear leg's shank near
+      // the obstacle (stance in the approach and Phases 1-2, lifting off in Phase 3) starts the
+      // waist higher, before the swing foot is raised (which does not move that shank away) and
+      // before the step is shrunk. Not below the start, as for the fold raise above.
+      const bool rear_shank = f.kind == FailKind::Collision &&
+                              f.where.rfind(rear_leg.name + " shank", 0) == 0 &&
+                              f.part != detail::kSettle;
+      if (rear_shank && z >= z_start &&
+          shank_raise + o.waist_lowering_step <= o.shank_collision_max_raise + 1e-12) {
+        shank_raise += o.waist_lowering_step;
+        log.push_back(
+            {tried + raise_text + (raise > 0 ? ", p0 raised " + fmt(raise) + " m" : ""), f.message,
+             "step 12: the " + rear_leg.name + " shank is near the obstacle: the waist starts " +
+                 fmt(shank_raise) + " m higher"});
         continue;
       }
       // Step 12 decision (StepOverOptions::swing_raise_step): a collision of the swing leg of

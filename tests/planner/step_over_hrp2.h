@@ -98,6 +98,7 @@ inline StepOverOptions paperOptions() {
   o.single_support_com_margin = 0.0;
   o.phase3_waist_lift = 0.0;
   o.swing_fold_max_raise = 0.0;
+  o.shank_collision_max_raise = 0.0;
   return o;
 }
 

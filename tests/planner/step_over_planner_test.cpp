@@ -370,6 +370,31 @@ TEST(StepOverPlanner, Box50x150P0RaiseWhenTheWaistMovesLittle) {
   }
 }
 
+// StepOverOptions::shank_collision_max_raise: on the 50 x 160 mm box the rear shank comes within
+// the clearance at the start of Phase 3 (as the rear foot lifts) at every step length with
+// eq. (5)'s waist (the p0 raise and the swing-foot raise do not move it away, and a shorter step
+// brings the obstacle closer to the rear foot); with the raise turned off the box is infeasible.
+// The planner starts the waist higher instead, and the plan passes its own checks at every 1 ms.
+TEST(StepOverPlanner, Box50x160RearShankRaisesTheWaistInsteadOfShrinkingTheStep) {
+  const Obstacle box{0.05, 0.16, 1.0};
+  StepOverOptions off;
+  off.shank_collision_max_raise = 0.0;
+  const PlanResult without = planStepOver(box, hrp2().model, hrp2().profile, hrp2().lookup, off);
+  EXPECT_FALSE(without.feasible) << "plans without the raise: the test no longer shows it";
+  const PlanResult r = planStepOver(box, hrp2().model, hrp2().profile, hrp2().lookup);
+  ASSERT_TRUE(r.feasible) << describe(r);
+  bool raised = false;
+  for (const PlanAttempt& a : r.log)
+    raised |= a.change.find("shank is near the obstacle: the waist starts") != std::string::npos;
+  EXPECT_TRUE(raised) << describe(r);
+  EXPECT_GT(r.summary.waist_height, r.summary.waist_height_eq5 + 1e-9);
+  EXPECT_LE(r.summary.waist_height,
+            r.summary.waist_height_eq5 + StepOverOptions{}.shank_collision_max_raise + 1e-9);
+  const StepOverChecks c = checkStepOverPlan(*r.plan, hrp2().model, hrp2().profile);
+  EXPECT_TRUE(c.ok()) << c.failure_count << " failing samples";
+  EXPECT_GE(c.min_sagittal_clearance, StepOverOptions{}.sagittal_clearance - 1e-9);
+}
+
 // Disabled, a known open problem (the session note gives the numbers): on the bundled HRP-2 the
 // 200 mm box is r_h = 0.90 of our h_max(50 mm) = 221.9 mm, and the rear stance shank, whose knee
 // protrudes 0.118 m, comes within 10 mm of the obstacle in the approach and Phase 1 at every
@@ -378,7 +403,8 @@ TEST(StepOverPlanner, Box50x150P0RaiseWhenTheWaistMovesLittle) {
 // t = 4.15 s, the end of Phase 1), with the outline-only check at clearance 0, with --min-knee 5,
 // with --phase1-waist-lift 0.03 or 0.06 and with --waist-travel 0 or 0.5: at p4 a waist far
 // enough back (or high enough) for the stance knee leaves the front foot out of reach. With the
-// defaults the highest 50 mm deep box that plans is 150 mm (160 mm does not).
+// defaults the highest 50 mm deep box that plans is 160 mm (165 mm does not; 150 mm before
+// StepOverOptions::shank_collision_max_raise).
 TEST(StepOverPlanner, DISABLED_Box50x200Plans) {
   const PlanResult r =
       planStepOver(Obstacle{0.05, 0.20, 1.0}, hrp2().model, hrp2().profile, hrp2().lookup);

@@ -73,6 +73,19 @@ TEST(VerifyPlanned, DefaultBox50x150IsPlannedAndCertifiedSafeWithPerPairClearanc
             << "\n";
 }
 
+// The highest 50 mm deep box the defaults plan (the waist starts higher for the rear shank,
+// StepOverOptions::shank_collision_max_raise): certified like the others.
+TEST(VerifyPlanned, Box50x160PlannedWithARaisedWaistIsCertifiedSafe) {
+  const PlanResult r =
+      planStepOver(Obstacle{0.05, 0.16, 1.0}, hrp2().model, hrp2().profile, hrp2().lookup);
+  ASSERT_TRUE(r.feasible) << r.reason;
+  const VerificationReport v = verifyPlanned(*r.plan);
+  EXPECT_EQ(v.verdict, Verdict::CertifiedSafe) << v.summary;
+  EXPECT_DOUBLE_EQ(v.certified_fraction, 1.0);
+  EXPECT_TRUE(v.violations.empty());
+  for (const PairResult& p : v.pairs) EXPECT_GE(p.min_distance, p.margin) << p.a << " / " << p.b;
+}
+
 // The contract for the paper's boxes: whatever the planner accepts, verify() certifies.
 TEST(VerifyPlanned, AcceptedBox50x200IsCertifiedSafe) {
   expectCertified(Obstacle{0.05, 0.20, 1.0});

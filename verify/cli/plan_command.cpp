@@ -245,6 +245,10 @@ void addPlannerOptions(CLI::App& cmd, PlannerArgs& a, bool with_obstacle) {
                  "Step 11: a swing leg past its joint limits starts the waist up to this much "
                  "higher (waist-step at a time) before the step shrinks, m (0: off)")
       ->capture_default_str();
+  cmd.add_option("--shank-raise", o.shank_collision_max_raise,
+                 "Step 12: the rear shank near the obstacle starts the waist up to this much "
+                 "higher (waist-step at a time) before the step shrinks, m (0: off)")
+      ->capture_default_str();
   cmd.add_option("--step-reduction", o.step_reduction, "Step 12: step shrinking per try, m")
       ->capture_default_str();
   cmd.add_option("--clearance", o.sagittal_clearance,

@@ -204,6 +204,14 @@ struct StepOverOptions {
    *  waist_lowering_step higher, up to this much above eq. (5)'s (or initial_waist_height),
    *  before the step is shrunk: a higher waist unfolds the swing leg. 0 turns it off, m. */
   double swing_fold_max_raise = 0.05;
+  /** Step 12 **decision** (ours): when the rear leg's shank comes too close to the obstacle —
+   *  the stance leg of the approach, Phase 1 and Phase 2 (after step 13's p0 raise, for Phase 2)
+   *  or the swing leg lifting off in Phase 3 — the waist starts waist_lowering_step higher, up to
+   *  this much above eq. (5)'s (or initial_waist_height), before the step is shrunk: a higher
+   *  waist straightens that knee and stands the shank up, away from the near face, where a
+   *  shorter step (with eq. (3)) moves the obstacle toward the rear foot. Not once step 11 has
+   *  lowered the waist below its start. 0 turns it off, m. */
+  double shank_collision_max_raise = 0.03;
 
   /** Step 12 **decision**: the step shrinks by this much per failed check, m. */
   double step_reduction = 0.01;
