@@ -32,28 +32,6 @@ namespace {
 
 [[noreturn]] void fail(const std::string& what) { throw std::invalid_argument("Plan(): " + what); }
 
-/** The cubic on [0, h] with value p0, slope v0 at 0 and p1, v1 at h (local time). */
-Polynomial hermite(double p0, double v0, double p1, double v1, double h) {
-  const double d = (p1 - p0) / h;
-  return Polynomial({p0, v0, (3 * d - 2 * v0 - v1) / h, (v0 + v1 - 2 * d) / (h * h)});
-}
-
-PiecewisePolynomial hermiteSpline(const std::vector<PlanWaypoint>& w,
-                                  double (*pos)(const PlanWaypoint&, std::size_t),
-                                  double (*vel)(const PlanWaypoint&, std::size_t), std::size_t i) {
-  std::vector<double> knots;
-  std::vector<Polynomial> pieces;
-  knots.reserve(w.size());
-  pieces.reserve(w.size());
-  for (std::size_t k = 0; k < w.size(); ++k) {
-    knots.push_back(w[k].t);
-    if (k + 1 < w.size())
-      pieces.push_back(hermite(pos(w[k], i), vel(w[k], i), pos(w[k + 1], i), vel(w[k + 1], i),
-                               w[k + 1].t - w[k].t));
-  }
-  return PiecewisePolynomial(std::move(knots), std::move(pieces));
-}
-
 /** max |f'| over [ta, tb] (the exact extrema of the derivative's pieces). */
 double maxAbsSlope(const PiecewisePolynomial& f, double ta, double tb) {
   const Extrema e = f.derivative(1).extrema(ta, tb);
@@ -120,27 +98,28 @@ Plan::Plan(std::string robot, std::vector<std::string> joint_names,
     fail("support intervals cover [" + num(support_.front().t_begin) + ", " +
          num(support_.back().t_end) + "] s, not the plan's [" + num(t0) + ", " + num(t1) + "] s");
 
-  for (std::size_t i = 0; i < n; ++i)
-    joints_.push_back(hermiteSpline(
-        waypoints_,
-        [](const PlanWaypoint& w, std::size_t j) { return w.q[static_cast<Eigen::Index>(j)]; },
-        [](const PlanWaypoint& w, std::size_t j) { return w.qdot[static_cast<Eigen::Index>(j)]; },
-        i));
-  for (std::size_t c = 0; c < 3; ++c)
-    base_.push_back(hermiteSpline(
-        waypoints_,
-        [](const PlanWaypoint& w, std::size_t j) { return w.p_WB[static_cast<Eigen::Index>(j)]; },
-        [](const PlanWaypoint& w, std::size_t j) { return w.v_WB[static_cast<Eigen::Index>(j)]; },
-        c));
+  // Cubic Hermite pieces on [0, h] (local time): value p0, slope v0 at 0 and p1, v1 at h.
   const std::size_t splines = n + 3;
-  interval_coefficients_.assign((waypoints_.size() - 1) * splines * 4, 0.0);
-  for (std::size_t s = 0; s < splines; ++s) {
-    const std::vector<Polynomial>& pieces = s < n ? joints_[s].pieces() : base_[s - n].pieces();
-    for (std::size_t k = 0; k < pieces.size(); ++k) {
-      const std::vector<double>& c = pieces[k].coefficients();
-      if (c.size() > 4) throw std::logic_error("Plan(): a Hermite piece of degree > 3");
-      std::copy(c.begin(), c.end(), interval_coefficients_.begin() + (k * splines + s) * 4);
-    }
+  interval_coefficients_.resize((waypoints_.size() - 1) * splines * 4);
+  for (std::size_t k = 0; k + 1 < waypoints_.size(); ++k) {
+    const PlanWaypoint &a = waypoints_[k], &b = waypoints_[k + 1];
+    const double h = b.t - a.t;
+    double* c = interval_coefficients_.data() + k * splines * 4;
+    auto hermite = [h, &c](double p0, double v0, double p1, double v1) {
+      const double d = (p1 - p0) / h;
+      c[0] = p0;
+      c[1] = v0;
+      c[2] = (3 * d - 2 * v0 - v1) / h;
+      c[3] = (v0 + v1 - 2 * d) / (h * h);
+      c += 4;
+    };
+    for (Eigen::Index i = 0; i < static_cast<Eigen::Index>(n); ++i)
+      hermite(a.q[i], a.qdot[i], b.q[i], b.qdot[i]);
+    for (Eigen::Index d = 0; d < 3; ++d) hermite(a.p_WB[d], a.v_WB[d], b.p_WB[d], b.v_WB[d]);
+    if (!std::all_of(c - splines * 4, c, [](double v) { return std::isfinite(v); }))
+      fail("the interpolation between waypoints " + std::to_string(k) + " and " +
+           std::to_string(k + 1) + " (t = " + num(a.t) + " and " + num(b.t) +
+           " s) is not finite: the waypoints are too close in time for their values");
   }
   for (std::size_t k = 0; k + 1 < waypoints_.size(); ++k) {
     const PlanWaypoint &a = waypoints_[k], &b = waypoints_[k + 1];
@@ -151,6 +130,25 @@ Plan::Plan(std::string robot, std::vector<std::string> joint_names,
     const Eigen::AngleAxisd aa(d);
     angular_velocity_.push_back(a.R_WB.toRotationMatrix() * (aa.axis() * aa.angle() / (b.t - a.t)));
   }
+}
+
+const Plan::Splines& Plan::splines() const {
+  if (!splines_) throw std::logic_error("Plan: used after it was moved from");
+  std::call_once(splines_->built, [this] {
+    const std::size_t n = joint_names_.size(), count = n + 3, intervals = waypoints_.size() - 1;
+    std::vector<double> knots(waypoints_.size());
+    for (std::size_t k = 0; k < knots.size(); ++k) knots[k] = waypoints_[k].t;
+    for (std::size_t s = 0; s < count; ++s) {
+      std::vector<Polynomial> pieces;
+      pieces.reserve(intervals);
+      for (std::size_t k = 0; k < intervals; ++k) {
+        const double* c = interval_coefficients_.data() + (k * count + s) * 4;
+        pieces.emplace_back(std::vector<double>(c, c + 4));  // trims the zero leading terms
+      }
+      (s < n ? splines_->joints : splines_->base).emplace_back(knots, std::move(pieces));
+    }
+  });
+  return *splines_;
 }
 
 std::size_t Plan::intervalIndex(double t) const {
@@ -183,31 +181,25 @@ void Plan::state(double t, PlanState& s) const {
   const PlanWaypoint &a = waypoints_[k], &b = waypoints_[k + 1];
   const bool inside = t >= startTime() && t <= endTime();
   // Horner's rule on the padded cubic: the same operations as Polynomial::value() and slope()
-  // on the trimmed coefficients (a leading zero contributes 0 * t + 0 = 0 exactly, t - a.t >= 0).
+  // on the trimmed coefficients (a leading zero contributes 0 * t + 0 = 0 exactly, x >= 0).
+  // Outside the plan the value is held as PiecewisePolynomial::value() holds it: the first
+  // piece's value at 0 or the last piece's at its end (k is then the first or last interval).
   const double* c = interval_coefficients_.data() + k * (n + 3) * 4;
-  const double x = t - a.t;
+  const double x = inside ? t - a.t : t < startTime() ? 0.0 : b.t - a.t;
   auto value = [x](const double* p) { return ((p[3] * x + p[2]) * x + p[1]) * x + p[0]; };
-  auto slope = [x](const double* p) { return (p[3] * 3.0 * x + p[2] * 2.0) * x + p[1]; };
+  auto slope = [x, inside](const double* p) {
+    return inside ? (p[3] * 3.0 * x + p[2] * 2.0) * x + p[1] : 0.0;
+  };
   for (std::size_t i = 0; i < n; ++i, c += 4) {
     const auto e = static_cast<Eigen::Index>(i);
-    if (inside) {
-      s.q[e] = value(c);
-      s.qdot[e] = slope(c);
-    } else {
-      s.q[e] = joints_[i].value(t);  // held at the end value
-      s.qdot[e] = 0.0;
-    }
+    s.q[e] = value(c);
+    s.qdot[e] = slope(c);
   }
-  Eigen::Vector3d p;
+  Eigen::Vector3d p;  // the base splines have the waypoint times as knots too
   for (std::size_t d = 0; d < 3; ++d, c += 4) {
     const auto e = static_cast<Eigen::Index>(d);
-    if (inside) {  // the base splines have the waypoint times as knots too
-      p[e] = value(c);
-      s.v_WB[e] = slope(c);
-    } else {
-      p[e] = base_[d].value(t);
-      s.v_WB[e] = 0.0;
-    }
+    p[e] = value(c);
+    s.v_WB[e] = slope(c);
   }
   const double u = std::clamp((t - a.t) / (b.t - a.t), 0.0, 1.0);
   const Eigen::Quaterniond R = a.R_WB.slerp(u, b.R_WB).normalized();
@@ -224,12 +216,12 @@ void Plan::state(double t, PlanState& s) const {
 }
 
 double Plan::maxJointSpeed(std::size_t i, double ta, double tb) const {
-  return maxAbsSlope(joints_.at(i), ta, tb);
+  return maxAbsSlope(joint(i), ta, tb);
 }
 
 double Plan::maxBaseSpeed(double ta, double tb) const {
   double sq = 0;
-  for (const PiecewisePolynomial& c : base_) sq += std::pow(maxAbsSlope(c, ta, tb), 2);
+  for (const PiecewisePolynomial& c : splines().base) sq += std::pow(maxAbsSlope(c, ta, tb), 2);
   return std::sqrt(sq);
 }
 

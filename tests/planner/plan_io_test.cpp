@@ -23,6 +23,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace clearstep {
@@ -351,6 +352,86 @@ TEST(PlanJson, RandomPlansRoundTripBitForBit) {
     }
   }
   EXPECT_GT(c.compared, 5000u);
+}
+
+// Plan::state() (its flat coefficient table) and the spline objects of joint() and
+// basePosition() (built on first use from the same table) agree bit for bit, inside the plan and
+// held outside it; every piece is the Hermite cubic of its waypoints (exact at its start).
+TEST(PlanSplines, StateIsTheSplinesBitForBitInsideAndHeldOutside) {
+  std::size_t compared = 0;
+  for (std::uint64_t seed = 1; seed <= 60; ++seed) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const Plan plan = randomPlan(seed);
+    const std::vector<PlanWaypoint>& w = plan.waypoints();
+    std::vector<double> times = {plan.startTime() - 1.0, plan.startTime(), plan.endTime(),
+                                 plan.endTime() + 1.0};
+    for (std::size_t k = 0; k + 1 < w.size(); ++k) {
+      times.push_back(w[k].t);
+      times.push_back(0.5 * (w[k].t + w[k + 1].t));
+      times.push_back(w[k].t + 0.9 * (w[k + 1].t - w[k].t));
+    }
+    for (const double t : times) {
+      const PlanState st = plan.state(t);
+      const bool inside = t >= plan.startTime() && t <= plan.endTime();
+      for (std::size_t i = 0; i < plan.jointNames().size(); ++i) {
+        const auto e = static_cast<Eigen::Index>(i);
+        ASSERT_EQ(bits(st.q[e]), bits(plan.joint(i).value(t))) << "joint " << i << " t " << t;
+        ASSERT_EQ(bits(st.qdot[e]), bits(inside ? plan.joint(i).derivativeValue(t, 1) : 0.0))
+            << "joint " << i << " t " << t;
+        ++compared;
+      }
+      for (int c = 0; c < 3; ++c) {
+        ASSERT_EQ(bits(st.X_WB.translation()[c]), bits(plan.basePosition(c).value(t)));
+        ASSERT_EQ(bits(st.v_WB[c]),
+                  bits(inside ? plan.basePosition(c).derivativeValue(t, 1) : 0.0));
+      }
+    }
+    for (std::size_t i = 0; i < plan.jointNames().size(); ++i) {
+      const std::vector<Polynomial>& pieces = plan.joint(i).pieces();
+      ASSERT_EQ(pieces.size(), w.size() - 1);
+      for (std::size_t k = 0; k < pieces.size(); ++k) {
+        const auto e = static_cast<Eigen::Index>(i);
+        EXPECT_EQ(pieces[k].value(0.0), w[k].q[e]);  // equal (Horner turns -0 into +0)
+        EXPECT_EQ(pieces[k].slope(0.0), w[k].qdot[e]);
+        EXPECT_LE(pieces[k].degree(), 3);
+      }
+    }
+  }
+  EXPECT_GT(compared, 1000u);
+}
+
+// The splines are built once, on first use, and shared by copies, also when threads ask for
+// them at the same time (the ASan and TSan runs check the once-only construction).
+TEST(PlanSplines, BuiltOnceAndSharedByCopiesAcrossThreads) {
+  Plan plan = randomPlan(11);
+  while (plan.jointNames().empty()) plan = randomPlan(plan.waypoints().size() + 100);
+  const Plan copy = plan;
+  std::vector<const PiecewisePolynomial*> seen(8);
+  std::vector<std::thread> threads;
+  for (std::size_t k = 0; k < seen.size(); ++k)
+    threads.emplace_back([&, k] { seen[k] = &(k % 2 ? copy : plan).joint(0); });
+  for (std::thread& t : threads) t.join();
+  for (const PiecewisePolynomial* p : seen) EXPECT_EQ(p, seen[0]);
+  EXPECT_EQ(&plan.basePosition(2), &copy.basePosition(2));
+}
+
+// Waypoints too close in time for their values would give non-finite cubic coefficients: the
+// constructor says which ones.
+TEST(PlanSplines, NonFiniteInterpolationIsRejectedAtConstruction) {
+  std::vector<PlanWaypoint> w(2);
+  w[1].t = 1e-300;
+  for (PlanWaypoint& p : w) {
+    p.q = Eigen::VectorXd::Zero(1);
+    p.qdot = Eigen::VectorXd::Zero(1);
+  }
+  w[1].q[0] = 1e10;
+  try {
+    Plan("r", {"J0"}, w, {SupportInterval{0.0, 1e-300, Support::Double, "stand"}});
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("between waypoints 0 and 1"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(PlanJson, FileRoundTripAndSchemaFirst) {

@@ -18,6 +18,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -122,11 +124,14 @@ class Plan {
   /** Support interval index containing t (the later one at a boundary). */
   std::size_t supportIndexAt(double t) const;
 
-  /** Joint i's position as a piecewise cubic (knots = waypoint times). */
-  const PiecewisePolynomial& joint(std::size_t i) const { return joints_.at(i); }
+  /** Joint i's position as a piecewise cubic (knots = waypoint times). The spline objects are
+   *  built on the first call of joint(), basePosition(), maxJointSpeed() or maxBaseSpeed() (once,
+   *  thread-safe, shared by copies of the plan): a plan that is only evaluated by state() or
+   *  written to a file never needs them. */
+  const PiecewisePolynomial& joint(std::size_t i) const { return splines().joints.at(i); }
   /** Base position coordinate c (0 = x, 1 = y, 2 = z) as a piecewise cubic. */
   const PiecewisePolynomial& basePosition(int c) const {
-    return base_.at(static_cast<std::size_t>(c));
+    return splines().base.at(static_cast<std::size_t>(c));
   }
 
   /** Upper bound of |qdot_i| over [ta, tb] (exact maximum of the quadratic pieces; it
@@ -152,8 +157,14 @@ class Plan {
   std::vector<std::string> joint_names_;
   std::vector<PlanWaypoint> waypoints_;
   std::vector<SupportInterval> support_;
-  std::vector<PiecewisePolynomial> joints_;
-  std::vector<PiecewisePolynomial> base_;
+  /** The joint and base splines as PiecewisePolynomial objects, made from
+   *  interval_coefficients_ when first asked for. */
+  struct Splines {
+    std::once_flag built;
+    std::vector<PiecewisePolynomial> joints, base;
+  };
+  std::shared_ptr<Splines> splines_ = std::make_shared<Splines>();
+  const Splines& splines() const;
   std::vector<double> angular_speed_;  ///< per waypoint interval, rad/s
   /** Per waypoint interval: the base's angular velocity in W, rad/s (what state() reports
    *  inside it; constant over the interval, the slerp's). */
