@@ -28,23 +28,24 @@ VerificationReport verifyPlanned(const Plan& plan) {
   return verify(plan, hrp2().model, hrp2().profile, scene, o);
 }
 
-void expectCertified(const Obstacle& box) {
+/** Plans the box with every default and expects verify() to certify the plan. A box the planner
+ *  rejects fails the test when it must plan, and skips it otherwise. */
+void expectCertified(const Obstacle& box, bool must_plan = false) {
   const PlanResult r = planStepOver(box, hrp2().model, hrp2().profile, hrp2().lookup);
-  if (!r.feasible) GTEST_SKIP() << "the planner rejects this box: " << r.reason;
+  if (must_plan) {
+    ASSERT_TRUE(r.feasible) << r.reason;
+  } else if (!r.feasible) {
+    GTEST_SKIP() << "the planner rejects this box: " << r.reason;
+  }
   const VerificationReport v = verifyPlanned(*r.plan);
   EXPECT_EQ(v.verdict, Verdict::CertifiedSafe) << v.summary;
   EXPECT_DOUBLE_EQ(v.certified_fraction, 1.0);
+  EXPECT_TRUE(v.violations.empty());
   for (const PairResult& p : v.pairs) EXPECT_GE(p.min_distance, p.margin) << p.a << " / " << p.b;
 }
 
 TEST(VerifyPlanned, Box50x130PlannedWithDefaultsIsCertifiedSafe) {
-  const PlanResult r =
-      planStepOver(Obstacle{0.05, 0.13, 1.0}, hrp2().model, hrp2().profile, hrp2().lookup);
-  ASSERT_TRUE(r.feasible) << r.reason;
-  const VerificationReport v = verifyPlanned(*r.plan);
-  EXPECT_EQ(v.verdict, Verdict::CertifiedSafe) << v.summary;
-  EXPECT_TRUE(v.violations.empty());
-  for (const PairResult& p : v.pairs) EXPECT_GE(p.min_distance, p.margin) << p.a << " / " << p.b;
+  expectCertified(Obstacle{0.05, 0.13, 1.0}, true);
 }
 
 // The paper's experiment, planned and verified with every default (the verifier's sampled checks
@@ -76,14 +77,7 @@ TEST(VerifyPlanned, DefaultBox50x150IsPlannedAndCertifiedSafeWithPerPairClearanc
 // The highest 50 mm deep box the defaults plan (the waist starts higher for the rear shank,
 // StepOverOptions::shank_collision_max_raise): certified like the others.
 TEST(VerifyPlanned, Box50x160PlannedWithARaisedWaistIsCertifiedSafe) {
-  const PlanResult r =
-      planStepOver(Obstacle{0.05, 0.16, 1.0}, hrp2().model, hrp2().profile, hrp2().lookup);
-  ASSERT_TRUE(r.feasible) << r.reason;
-  const VerificationReport v = verifyPlanned(*r.plan);
-  EXPECT_EQ(v.verdict, Verdict::CertifiedSafe) << v.summary;
-  EXPECT_DOUBLE_EQ(v.certified_fraction, 1.0);
-  EXPECT_TRUE(v.violations.empty());
-  for (const PairResult& p : v.pairs) EXPECT_GE(p.min_distance, p.margin) << p.a << " / " << p.b;
+  expectCertified(Obstacle{0.05, 0.16, 1.0}, true);
 }
 
 // The contract for the paper's boxes: whatever the planner accepts, verify() certifies.
