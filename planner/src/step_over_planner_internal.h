@@ -46,6 +46,7 @@ struct LegMesh {
   /** A bounding box in L by its centre and half sizes, m. */
   struct Box {
     Eigen::Vector3d centre = Eigen::Vector3d::Zero(), half = Eigen::Vector3d::Zero();
+    double pad_scale = 1;  ///< 1 + |centre|_1, the rounding pad's scale in projectedBox()
   };
   Box box;  ///< the vertices' bounding box
   /** Nearby triangles, so that a distance query skips a group by its box: triangles

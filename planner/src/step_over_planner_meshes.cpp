@@ -59,7 +59,8 @@ std::array<Eigen::Vector3d, 8> corners(const Eigen::AlignedBox3d& box) {
 }
 
 LegMesh::Box centreAndHalf(const Eigen::AlignedBox3d& box) {
-  return {0.5 * (box.min() + box.max()), 0.5 * (box.max() - box.min())};
+  const Eigen::Vector3d centre = 0.5 * (box.min() + box.max());
+  return {centre, 0.5 * (box.max() - box.min()), 1.0 + centre.cwiseAbs().sum()};
 }
 
 /** Splits m.triangles into clusters of at most kLeaf triangles: halves by the triangle centroids'
@@ -133,7 +134,7 @@ Box2 projectedBox(const Eigen::Isometry3d& X, const LegMesh::Box& b) {
   double ex = std::abs(R(0, 0)) * h.x() + std::abs(R(0, 1)) * h.y() + std::abs(R(0, 2)) * h.z();
   double ez = std::abs(R(2, 0)) * h.x() + std::abs(R(2, 1)) * h.y() + std::abs(R(2, 2)) * h.z();
   constexpr double kPad = 1e-12;
-  const double scale = 1.0 + c.cwiseAbs().sum();
+  const double scale = b.pad_scale;
   ex += kPad * (scale + std::abs(X.translation().x()) + ex);
   ez += kPad * (scale + std::abs(X.translation().z()) + ez);
   return {cx - ex, cx + ex, cz - ez, cz + ez};
@@ -216,7 +217,7 @@ void poseLegMeshes(const LegData& leg, const std::vector<Eigen::Isometry3d>& X_W
 double legMeshRectDistance(const LegData& leg, const std::vector<Eigen::Isometry3d>& X_WM,
                            const Rect2& rect, double cutoff, std::string* part) {
   double best = std::numeric_limits<double>::infinity();
-  std::vector<Point2> p;
+  thread_local std::vector<Point2> p;  // the posed vertices (scratch kept between calls)
   for (std::size_t i = 0; i < leg.meshes.size(); ++i) {
     const LegMesh& m = leg.meshes[i];
     const Eigen::Isometry3d& X = X_WM[i];
