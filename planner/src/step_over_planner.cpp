@@ -421,6 +421,8 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
     }
     if (f) {
       last_failure = f.message;
+      const std::string tried_raised =
+          tried + raise_text + (raise > 0 ? ", p0 raised " + fmt(raise) + " m" : "");
       // Step 10 decision (StepOverOptions::phase3_waist_lift): a leg that cannot reach or whose
       // knee straightens past the bound in Phase 3 or the final double support takes a smaller
       // lift first (kPhase3LiftStep at a time, down to none) before the step is shrunk.
@@ -441,8 +443,7 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
       if (f.beyond_limits && swing_leg && z >= z_start &&
           fold_raise + o.waist_lowering_step <= o.swing_fold_max_raise + 1e-12) {
         fold_raise += o.waist_lowering_step;
-        log.push_back({tried + raise_text + (raise > 0 ? ", p0 raised " + fmt(raise) + " m" : ""),
-                       f.message,
+        log.push_back({tried_raised, f.message,
                        "step 11: the swing leg folds past its limits: the waist starts " +
                            fmt(fold_raise) + " m higher"});
         continue;
@@ -457,10 +458,10 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
       if (rear_shank && z >= z_start &&
           shank_raise + o.waist_lowering_step <= o.shank_collision_max_raise + 1e-12) {
         shank_raise += o.waist_lowering_step;
-        log.push_back(
-            {tried + raise_text + (raise > 0 ? ", p0 raised " + fmt(raise) + " m" : ""), f.message,
-             "step 12: the " + rear_leg.name + " shank is near the obstacle: the waist starts " +
-                 fmt(shank_raise) + " m higher"});
+        log.push_back({tried_raised, f.message,
+                       "step 12: the " + rear_leg.name +
+                           " shank is near the obstacle: the waist starts " + fmt(shank_raise) +
+                           " m higher"});
         continue;
       }
       // Step 12 decision (StepOverOptions::swing_raise_step): a collision of the swing leg of
@@ -471,15 +472,13 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
       if (f.kind == FailKind::Collision && which >= 0 && o.swing_raise_step > 0 &&
           swing_raise[which] + o.swing_raise_step <= o.swing_max_raise + 1e-12) {
         swing_raise[which] += o.swing_raise_step;
-        log.push_back({tried + raise_text + (raise > 0 ? ", p0 raised " + fmt(raise) + " m" : ""),
-                       f.message,
+        log.push_back({tried_raised, f.message,
                        std::string("step 8/12: the ") + (which == 0 ? "front" : "rear") +
                            " foot's delta_z and delta'_z raised by " + fmt(swing_raise[which]) +
                            " m in all"});
         continue;
       }
-      log.push_back({tried + raise_text + (raise > 0 ? ", p0 raised " + fmt(raise) + " m" : ""),
-                     f.message, "s_l -= " + fmt(o.step_reduction) + " m"});
+      log.push_back({tried_raised, f.message, "s_l -= " + fmt(o.step_reduction) + " m"});
       s_l -= o.step_reduction;
       continue;
     }
