@@ -434,36 +434,35 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
         lift3 = lower;
         continue;
       }
+      // The waist starts waist_lowering_step higher for this reason, within its budget. Not once
+      // step 11 has lowered the waist below its start: that is as high as the Phase 2 end
+      // configurations allow, and a higher start would come down to it again.
+      auto raiseWaistStart = [&](bool applies, double& raised, double max_raise,
+                                 const std::string& why) {
+        if (!applies || !(z >= z_start) || !(raised + o.waist_lowering_step <= max_raise + 1e-12))
+          return false;
+        raised += o.waist_lowering_step;
+        log.push_back(
+            {tried_raised, f.message, why + ": the waist starts " + fmt(raised) + " m higher"});
+        return true;
+      };
       // Step 11 decision (StepOverOptions::swing_fold_max_raise): the swing leg of Phase 1 or 3
       // past a joint limit starts the waist higher before the step is shrunk.
       const bool swing_leg = (f.part == detail::kPhase1 && f.where == front_leg.name + " leg") ||
                              (f.part == detail::kPhase3 && f.where == rear_leg.name + " leg");
-      // Not once step 11 has lowered the waist below its start: that is as high as the Phase 2
-      // end configurations allow, and a higher start would come down to it again.
-      if (f.beyond_limits && swing_leg && z >= z_start &&
-          fold_raise + o.waist_lowering_step <= o.swing_fold_max_raise + 1e-12) {
-        fold_raise += o.waist_lowering_step;
-        log.push_back({tried_raised, f.message,
-                       "step 11: the swing leg folds past its limits: the waist starts " +
-                           fmt(fold_raise) + " m higher"});
+      if (raiseWaistStart(f.beyond_limits && swing_leg, fold_raise, o.swing_fold_max_raise,
+                          "step 11: the swing leg folds past its limits"))
         continue;
-      }
       // Step 12 decision (StepOverOptions::shank_collision_max_raise): the rear leg's shank near
       // the obstacle (stance in the approach and Phases 1-2, lifting off in Phase 3) starts the
       // waist higher, before the swing foot is raised (which does not move that shank away) and
-      // before the step is shrunk. Not below the start, as for the fold raise above.
+      // before the step is shrunk.
       const bool rear_shank = f.kind == FailKind::Collision &&
                               f.where.rfind(rear_leg.name + " shank", 0) == 0 &&
                               f.part != detail::kSettle;
-      if (rear_shank && z >= z_start &&
-          shank_raise + o.waist_lowering_step <= o.shank_collision_max_raise + 1e-12) {
-        shank_raise += o.waist_lowering_step;
-        log.push_back({tried_raised, f.message,
-                       "step 12: the " + rear_leg.name +
-                           " shank is near the obstacle: the waist starts " + fmt(shank_raise) +
-                           " m higher"});
+      if (raiseWaistStart(rear_shank, shank_raise, o.shank_collision_max_raise,
+                          "step 12: the " + rear_leg.name + " shank is near the obstacle"))
         continue;
-      }
       // Step 12 decision (StepOverOptions::swing_raise_step): a collision of the swing leg of
       // Phase 1 or 3 raises that foot's delta_z and delta'_z before the step is shrunk.
       const bool front_swing = f.part == detail::kPhase1 && f.where.rfind(front_leg.name, 0) == 0;
