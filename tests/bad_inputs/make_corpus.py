@@ -474,6 +474,9 @@ feasibility_case("string_integer", {"global_restarts": "6"},
 case("feasibility_clearance_out_of_range",
      ["feasibility", "--depths", "0.05", "--clearance", "0.5", "--out", "{out}/table.json"],
      ["validateFeasibilityOptions()", "clearance = 0.5", "[0, 0.1]"], output="table.json")
+case("feasibility_phase2_samples_out_of_range",
+     ["feasibility", "--depths", "0.05", "--phase2-samples", "101", "--out", "{out}/table.json"],
+     ["validateFeasibilityOptions()", "phase2_samples = 101", "[0, 100]"], output="table.json")
 
 # ------------------------------------------------------------------------------------------
 # CSV import (`clearstep verify FILE --csv --obstacle OBST --obstacle-x 0.3 --json OUT`)

@@ -405,6 +405,9 @@ TEST(StepOverPlanner, Box50x160RearShankRaisesTheWaistInsteadOfShrinkingTheStep)
 // enough back (or high enough) for the stance knee leaves the front foot out of reach. With the
 // defaults the highest 50 mm deep box that plans is 160 mm (165 mm does not; 150 mm before
 // StepOverOptions::shank_collision_max_raise).
+// 2026-12-18: 165 mm does not plan even with --clearance 0. The feasibility model's rear-foot
+// lift-off has the waist already over the front ankle, but the planner's equal-ratio Phase-3 waist
+// does not (meshes/hrp2/README-feasibility.md, "Where the planner loses to the model").
 TEST(StepOverPlanner, DISABLED_Box50x200Plans) {
   const PlanResult r =
       planStepOver(Obstacle{0.05, 0.20, 1.0}, hrp2().model, hrp2().profile, hrp2().lookup);

@@ -38,6 +38,7 @@ struct FeasibilityArgs {
   double clearance = FeasibilityOptions().clearance;
   double balance_margin = FeasibilityOptions().balance_margin;
   double min_knee_deg = FeasibilityOptions().min_knee_flexion * 180.0 / 3.14159265358979323846;
+  int phase2_samples = FeasibilityOptions().phase2_samples;
   bool quiet = false;
 };
 
@@ -169,6 +170,7 @@ void run(const FeasibilityArgs& args) {
   options.clearance = args.clearance;
   options.balance_margin = args.balance_margin;
   options.min_knee_flexion = args.min_knee_deg * 3.14159265358979323846 / 180.0;
+  options.phase2_samples = args.phase2_samples;
   if (args.seed >= 0) options.seed = static_cast<unsigned>(args.seed);
   validateFeasibilityOptions(options);
   const std::string out_path =
@@ -273,6 +275,10 @@ void addFeasibilityCommand(CLI::App& app, int* exit_code) {
       ->capture_default_str();
   cmd->add_option("--min-knee", args->min_knee_deg,
                   "Lower bound of the knee flexion in every snapshot, deg")
+      ->capture_default_str();
+  cmd->add_option("--phase2-samples", args->phase2_samples,
+                  "Double-support snapshots inside Phase 2, evenly spaced along the waist's "
+                  "travel (0..100)")
       ->capture_default_str();
   cmd->add_flag("--quiet", args->quiet, "No progress bar");
   cmd->callback([args, exit_code] {
