@@ -346,6 +346,7 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
     in3.interior.delta_z_far += swing_raise[1];
     in1.waist_lift = {o.phase1_waist_lift, o.phase1_waist_lift, o.phase1_waist_lift, 0.0};
     in3.waist_lift = {0.0, lift3, lift3, lift3};
+    in3.lift_follows_foot = o.phase3_lift_follows_foot;
     const std::string raise_text = swing_raise[0] > 0 || swing_raise[1] > 0
                                        ? ", swing raise front " + fmt(swing_raise[0]) +
                                              " m, rear " + fmt(swing_raise[1]) + " m"

@@ -457,6 +457,10 @@ SwingPlan planSwing(const CheckContext& ctx, const Obstacle& obstacle, const Swi
   }
   out.foot = traj;
   out.waist = makeEqualRatioWaistTrajectory(in.waist_start, in.waist_end, traj, in.waist_lift);
+  if (in.lift_follows_foot && in.waist_lift[0] == 0 && in.waist_lift[1] > 0) {
+    if (auto z = liftFollowingAnkle(traj.z, in.waist_start.z(), in.waist_lift[1], traj.knots[3]))
+      out.waist.z = std::move(*z);
+  }
   out.ok = true;
   return out;
 }

@@ -130,6 +130,9 @@ struct SwingInputs {
   double x_o = 0, s_l = 0, r_h = 0;
   InteriorPointOptions interior;       ///< step 8 margins of this foot (options + any swing raise)
   std::array<double, 4> waist_lift{};  ///< m, added to the z of the waist's four points
+  /** waist_lift[1..3] (equal, waist_lift[0] = 0) is reached by liftFollowingAnkle() instead
+   *  of the spline (StepOverOptions::phase3_lift_follows_foot) */
+  bool lift_follows_foot = false;
 };
 
 SwingPlan planSwing(const CheckContext& ctx, const Obstacle& obstacle, const SwingInputs& in);

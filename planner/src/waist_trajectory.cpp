@@ -107,6 +107,57 @@ WaistTrajectory makeP0WaistTrajectory(const Eigen::Vector3d& p_start, const Eige
   return traj;
 }
 
+std::optional<PiecewisePolynomial> liftFollowingAnkle(const PiecewisePolynomial& ankle_z,
+                                                      double waist_z0, double lift, double t_end) {
+  const double t0 = ankle_z.knots().front();
+  if (!std::isfinite(waist_z0) || !std::isfinite(lift) || !(lift > 0) || !std::isfinite(t_end) ||
+      !(t_end > t0))
+    throw std::invalid_argument("liftFollowingAnkle(): waist_z0 " + num(waist_z0) + " m, lift " +
+                                num(lift) + " m, t_end " + num(t_end) + " s (first knot " +
+                                num(t0) + " s); need finite values, lift > 0, t_end > t0");
+  const Polynomial& first = ankle_z.pieces().front();  // local time tau = t - t0
+  const double z_a0 = first.value(0.0);
+  const double first_end = ankle_z.knots()[1] - t0;
+  auto rise = [&](double tau) { return ankle_z.value(t0 + tau) - z_a0; };
+  const double half = 0.5 * lift;
+  if (!(first.value(first_end) - z_a0 > half)) return std::nullopt;
+  // The first time the ankle has risen lift / 2 (the rise starts at rest and first increases;
+  // bisection on the first piece finds a crossing, and the blend below is checked anyway).
+  double lo = 0.0, hi = first_end;
+  for (int i = 0; i < 60; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (first.value(mid) - z_a0 < half ? lo : hi) = mid;
+  }
+  const double tc = hi;
+  const double p0 = first.value(tc) - z_a0, v0 = first.derivativeValue(tc, 1),
+               a0 = first.derivativeValue(tc, 2);
+  if (!(v0 > 0)) return std::nullopt;
+  std::vector<double> follow = first.coefficients();
+  follow[0] += waist_z0 - z_a0;
+  const double h = lift - p0;
+  double D = 2.0 * h / v0;
+  for (int attempt = 0; attempt < 50; ++attempt, D *= 1.1) {
+    if (!(tc + D < t_end - t0)) return std::nullopt;
+    // Quintic p(u), u in [0, D]: p(0) = p0, p'(0) = v0, p''(0) = a0, p(D) = lift, p'(D) = p''(D) =
+    // 0.
+    const double D2 = D * D, D3 = D2 * D;
+    const double c3 = (20 * h - 12 * v0 * D - 3 * a0 * D2) / (2 * D3);
+    const double c4 = (-30 * h + 16 * v0 * D + 3 * a0 * D2) / (2 * D3 * D);
+    const double c5 = (12 * h - 6 * v0 * D - a0 * D2) / (2 * D3 * D2);
+    const Polynomial blend({waist_z0 + p0, v0, 0.5 * a0, c3, c4, c5});
+    bool fits = true;
+    for (int k = 0; k <= 100 && fits; ++k) {
+      const double u = D * k / 100.0, L = blend.value(u) - waist_z0;
+      fits =
+          blend.derivativeValue(u, 1) >= -1e-12 && L <= lift + 1e-12 && L <= rise(tc + u) + 1e-12;
+    }
+    if (!fits) continue;
+    return PiecewisePolynomial({t0, t0 + tc, t0 + tc + D, t_end},
+                               {Polynomial(follow), blend, Polynomial({waist_z0 + lift})});
+  }
+  return std::nullopt;
+}
+
 Eigen::Vector3d raisedMidpoint(const Eigen::Vector3d& p4, const Eigen::Vector3d& p1_prime,
                                double raise) {
   checkPoint("raisedMidpoint", "p4", p4);

@@ -97,8 +97,13 @@ inline StepOverOptions paperOptions() {
   o.sagittal_meshes = false;
   o.single_support_com_margin = 0.0;
   o.phase3_waist_lift = 0.0;
+  o.phase3_lift_follows_foot = false;
   o.swing_fold_max_raise = 0.0;
   o.shank_collision_max_raise = 0.0;
+  // Step 7's margin as it was chosen for the constant-height waist: the default 30 deg is tuned
+  // together with the Phase-3 lift (StepOverOptions::ankle_limit_margin), and without that lift
+  // 25 deg or more leaves this box without a plan.
+  o.ankle_limit_margin = 20.0 * 3.14159265358979323846 / 180.0;
   return o;
 }
 

@@ -370,13 +370,14 @@ TEST(StepOverPlanner, Box50x150P0RaiseWhenTheWaistMovesLittle) {
   }
 }
 
-// StepOverOptions::shank_collision_max_raise: on the 50 x 160 mm box the rear shank comes within
-// the clearance at the start of Phase 3 (as the rear foot lifts) at every step length with
-// eq. (5)'s waist (the p0 raise and the swing-foot raise do not move it away, and a shorter step
-// brings the obstacle closer to the rear foot); with the raise turned off the box is infeasible.
-// The planner starts the waist higher instead, and the plan passes its own checks at every 1 ms.
-TEST(StepOverPlanner, Box50x160RearShankRaisesTheWaistInsteadOfShrinkingTheStep) {
-  const Obstacle box{0.05, 0.16, 1.0};
+// StepOverOptions::shank_collision_max_raise: on the 20 x 150 mm box the rear shank comes within
+// the clearance with eq. (5)'s waist at every step length (the p0 raise and the swing-foot raise
+// do not move it away, and a shorter step brings the obstacle closer to the rear foot); with the
+// raise turned off the box is infeasible. The planner starts the waist higher instead, and the
+// plan passes its own checks at every 1 ms. (It was the 50 x 160 mm box before the Phase-3 lift
+// followed the rear foot, StepOverOptions::phase3_lift_follows_foot; that box now plans without.)
+TEST(StepOverPlanner, Box20x150RearShankRaisesTheWaistInsteadOfShrinkingTheStep) {
+  const Obstacle box{0.02, 0.15, 1.0};
   StepOverOptions off;
   off.shank_collision_max_raise = 0.0;
   const PlanResult without = planStepOver(box, hrp2().model, hrp2().profile, hrp2().lookup, off);
@@ -395,6 +396,43 @@ TEST(StepOverPlanner, Box50x160RearShankRaisesTheWaistInsteadOfShrinkingTheStep)
   EXPECT_GE(c.min_sagittal_clearance, StepOverOptions{}.sagittal_clearance - 1e-9);
 }
 
+// StepOverOptions::phase3_lift_follows_foot: on the 50 x 170 mm box the rear knee, passing under
+// the hip just after the rear foot lifts, sweeps within the clearance of the obstacle when the
+// Phase-3 lift follows the equal-ratio spline; with the lift rising with the rear ankle the box
+// plans. The plan's Phase-3 hip never rises faster than the rear ankle, and half a second into
+// Phase 3 it is higher than the spline's.
+TEST(StepOverPlanner, Box50x170NeedsTheLiftThatFollowsTheRearFoot) {
+  const Obstacle box{0.05, 0.17, 1.0};
+  StepOverOptions spline;
+  spline.phase3_lift_follows_foot = false;
+  const PlanResult without = planStepOver(box, hrp2().model, hrp2().profile, hrp2().lookup, spline);
+  EXPECT_FALSE(without.feasible) << "plans with the spline lift: the test no longer shows it";
+  const PlanResult r = planStepOver(box, hrp2().model, hrp2().profile, hrp2().lookup);
+  ASSERT_TRUE(r.feasible) << describe(r);
+  const StepOverChecks c = checkStepOverPlan(*r.plan, hrp2().model, hrp2().profile);
+  EXPECT_TRUE(c.ok()) << c.failure_count << " failing samples";
+  const StepOverTrajectories& tr = *r.trajectories;
+  const double t0 = tr.times.phase3_start, z0 = tr.phase3.at(t0).z();
+  const double ankle0 = tr.rear_foot.at(t0).z;
+  const double lift = StepOverOptions{}.phase3_waist_lift;
+  double top = 0;
+  for (double t = t0; t <= tr.times.settle_start; t += 0.001) {
+    const double rise = tr.phase3.at(t).z() - z0;
+    if (top < lift - 1e-12) {  // while the hip rises: no faster than the ankle
+      EXPECT_LE(rise, tr.rear_foot.at(t).z - ankle0 + 1e-9) << t;
+    }
+    EXPECT_LE(rise, lift + 1e-12) << t;
+    top = std::max(top, rise);
+  }
+  EXPECT_NEAR(top, lift, 1e-9);
+  // The spline through the same points (the plan's Phase-3 waist control points, lifted).
+  const auto& p = tr.phase3.control_points;
+  const WaistTrajectory equal_ratio = makeEqualRatioWaistTrajectory(
+      Eigen::Vector3d(p[0].x(), p[0].y(), z0), Eigen::Vector3d(p[3].x(), p[3].y(), z0),
+      tr.rear_foot, {0.0, top, top, top});
+  EXPECT_GT(tr.phase3.at(t0 + 0.5).z(), equal_ratio.at(t0 + 0.5).z() + 0.005);
+}
+
 // Disabled, a known open problem (the session note gives the numbers): on the bundled HRP-2 the
 // 200 mm box is r_h = 0.90 of our h_max(50 mm) = 221.9 mm, and the rear stance shank, whose knee
 // protrudes 0.118 m, comes within 10 mm of the obstacle in the approach and Phase 1 at every
@@ -402,12 +440,12 @@ TEST(StepOverPlanner, Box50x160RearShankRaisesTheWaistInsteadOfShrinkingTheStep)
 // 2026-12-17: it stays infeasible with --clearance 0 (the stance shank mesh touches the box at
 // t = 4.15 s, the end of Phase 1), with the outline-only check at clearance 0, with --min-knee 5,
 // with --phase1-waist-lift 0.03 or 0.06 and with --waist-travel 0 or 0.5: at p4 a waist far
-// enough back (or high enough) for the stance knee leaves the front foot out of reach. With the
-// defaults the highest 50 mm deep box that plans is 160 mm (165 mm does not; 150 mm before
-// StepOverOptions::shank_collision_max_raise).
-// 2026-12-18: 165 mm does not plan even with --clearance 0. The feasibility model's rear-foot
-// lift-off has the waist already over the front ankle, but the planner's equal-ratio Phase-3 waist
-// does not (meshes/hrp2/README-feasibility.md, "Where the planner loses to the model").
+// enough back (or high enough) for the stance knee leaves the front foot out of reach.
+// 2026-12-18: with the Phase-3 lift rising with the rear ankle and a 30 deg ankle margin the
+// highest 50 mm deep box the defaults plan is 170 mm (160 mm before). At 190 and 200 mm the end
+// of Phase 1 binds: the stance shank 10.44 mm from the box at waist 599.5 mm, the front knee
+// below its 15 deg bound 5 mm higher (meshes/hrp2/README-feasibility.md, "Where the planner
+// loses to the model").
 TEST(StepOverPlanner, DISABLED_Box50x200Plans) {
   const PlanResult r =
       planStepOver(Obstacle{0.05, 0.20, 1.0}, hrp2().model, hrp2().profile, hrp2().lookup);

@@ -237,5 +237,64 @@ TEST(P0WaistTrajectory, ThreePointsRaisedMidpointAndOptions) {
   EXPECT_THROW(raisedMidpoint(p4, p1p, NAN), std::invalid_argument);
 }
 
+TEST(LiftFollowingAnkle, RisesWithTheAnkleThenHoldsTheLiftC2) {
+  // The rear foot of the 50 x 150 mm plan's Phase 3, roughly: f2 high and close behind.
+  const std::array<SagittalPose, 4> f{SagittalPose{0, 0.105, 0}, SagittalPose{0.15, 0.335, 0.47},
+                                      SagittalPose{0.39, 0.306, -0.23},
+                                      SagittalPose{0.41, 0.105, 0}};
+  const FootTrajectory foot = makeFootTrajectory(f, 6.5, 3.0);
+  const double z0 = 0.59, lift = 0.06;
+  const auto z = liftFollowingAnkle(foot.z, z0, lift, foot.endTime());
+  ASSERT_TRUE(z.has_value());
+  const auto& k = z->knots();
+  ASSERT_EQ(k.size(), 4u);
+  EXPECT_EQ(k.front(), foot.startTime());
+  EXPECT_EQ(k.back(), foot.endTime());
+  // The follow piece is the ankle's own rise, exactly; it ends at half the lift.
+  for (double t = k[0]; t <= k[1]; t += 0.001)
+    EXPECT_NEAR(z->value(t) - z0, foot.z.value(t) - 0.105, 1e-12) << t;
+  EXPECT_NEAR(z->value(k[1]) - z0, 0.5 * lift, 1e-9);
+  // C2 at both interior knots (one-sided derivatives from the two pieces agree).
+  for (std::size_t j = 1; j <= 2; ++j) {
+    const Polynomial& left = z->pieces()[j - 1];
+    const Polynomial& right = z->pieces()[j];
+    const double h = k[j] - k[j - 1];
+    for (int d = 0; d <= 2; ++d)
+      EXPECT_NEAR(left.derivativeValue(h, d), right.derivativeValue(0.0, d), 1e-8)
+          << "knot " << j << ", derivative " << d;
+  }
+  // Then the full lift, held to the end; never above it, never falling, never above the
+  // ankle's rise (1 ms samples, stricter than the construction's 101 points per blend).
+  EXPECT_NEAR(z->value(k[2]) - z0, lift, 1e-12);
+  EXPECT_NEAR(z->value(foot.endTime()) - z0, lift, 1e-12);
+  double last = -1;
+  for (double t = k[0]; t <= foot.endTime(); t += 0.001) {
+    const double L = z->value(t) - z0;
+    EXPECT_GE(L, last - 1e-12) << t;
+    EXPECT_LE(L, lift + 1e-12) << t;
+    if (t <= k[2]) {
+      EXPECT_LE(L, foot.z.value(t) - 0.105 + 1e-9) << t;
+    }
+    last = L;
+  }
+  // Earlier than the equal-ratio spline through (0, lift, lift, lift), which is the point: half
+  // a second into the phase the hip is higher.
+  const WaistTrajectory spline = makeEqualRatioWaistTrajectory(
+      Eigen::Vector3d(0.33, 0, z0), Eigen::Vector3d(0.41, 0, z0), foot, {0.0, lift, lift, lift});
+  EXPECT_GT(z->value(7.0), spline.z.value(7.0) + 0.005);
+}
+
+TEST(LiftFollowingAnkle, NoFitAndBadInputs) {
+  const std::array<SagittalPose, 4> f{SagittalPose{0, 0.105, 0}, SagittalPose{0.15, 0.2, 0.1},
+                                      SagittalPose{0.39, 0.2, -0.1}, SagittalPose{0.41, 0.105, 0}};
+  const FootTrajectory foot = makeFootTrajectory(f, 0.0, 3.0);
+  // The ankle rises 95 mm on its first piece: a lift of 0.25 m (half of it 125 mm) has no fit.
+  EXPECT_FALSE(liftFollowingAnkle(foot.z, 0.6, 0.25, foot.endTime()).has_value());
+  EXPECT_TRUE(liftFollowingAnkle(foot.z, 0.6, 0.05, foot.endTime()).has_value());
+  EXPECT_THROW(liftFollowingAnkle(foot.z, 0.6, 0.0, foot.endTime()), std::invalid_argument);
+  EXPECT_THROW(liftFollowingAnkle(foot.z, 0.6, NAN, foot.endTime()), std::invalid_argument);
+  EXPECT_THROW(liftFollowingAnkle(foot.z, 0.6, 0.05, foot.startTime()), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace clearstep

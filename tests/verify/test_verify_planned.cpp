@@ -74,10 +74,16 @@ TEST(VerifyPlanned, DefaultBox50x150IsPlannedAndCertifiedSafeWithPerPairClearanc
             << "\n";
 }
 
-// The highest 50 mm deep box the defaults plan (the waist starts higher for the rear shank,
-// StepOverOptions::shank_collision_max_raise): certified like the others.
-TEST(VerifyPlanned, Box50x160PlannedWithARaisedWaistIsCertifiedSafe) {
-  expectCertified(Obstacle{0.05, 0.16, 1.0}, true);
+// The highest 50 mm deep box the defaults plan (the Phase-3 lift follows the rear foot,
+// StepOverOptions::phase3_lift_follows_foot): certified like the others.
+TEST(VerifyPlanned, Box50x170HighestDefaultBoxIsCertifiedSafe) {
+  expectCertified(Obstacle{0.05, 0.17, 1.0}, true);
+}
+
+// A box the defaults plan only with the waist started higher for the rear shank
+// (StepOverOptions::shank_collision_max_raise): certified like the others.
+TEST(VerifyPlanned, Box20x150PlannedWithARaisedWaistIsCertifiedSafe) {
+  expectCertified(Obstacle{0.02, 0.15, 1.0}, true);
 }
 
 // The contract for the paper's boxes: whatever the planner accepts, verify() certifies.

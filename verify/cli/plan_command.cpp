@@ -229,6 +229,10 @@ void addPlannerOptions(CLI::App& cmd, PlannerArgs& a, bool with_obstacle) {
                  "Step 10: the waist rises this much in Phase 3 as the rear foot lifts (p'2..p'4 "
                  "above the waist line), m")
       ->capture_default_str();
+  cmd.add_flag("--lift-follows-foot,!--no-lift-follows-foot", o.phase3_lift_follows_foot,
+               "Step 10: the Phase-3 waist lift rises with the rear ankle as it leaves the floor "
+               "(the hip no faster than the ankle; default) or, with --no-lift-follows-foot, "
+               "along the spline through p'1..p'4");
   cmd.add_option("--waist-travel", o.waist_travel_scale,
                  "Step 10: share of eq. (5)'s waist travel in Phases 1 and 3 (0..1)")
       ->capture_default_str();

@@ -131,7 +131,7 @@ struct StepOverOptions {
   double sole_angle_tolerance = 0.1 * 3.14159265358979323846 / 180.0;
   int max_sole_angle_iterations = 30;  ///< step 7 gives up (attempt fails) after this many
   /** Step 7 **decision**: alpha2_min and alpha3_max are the sole angles at which the ankle pitch
-   *  is this far inside its lower / upper limit, rad (20 deg). They come from the shank's pitch
+   *  is this far inside its lower / upper limit, rad (30 deg). They come from the shank's pitch
    *  at f2 / f3 (alpha_lim = shank pitch + ankle limit, the sagittal relation "foot pitch = shank
    *  pitch + ankle pitch"). The margin is large because the 4-3-4 sole angle does not follow the
    *  shank between the control points: in Phase 3 the rear shank keeps turning back (to about
@@ -139,8 +139,11 @@ struct StepOverOptions {
    *  -75 deg limit just after f2 on the bundled HRP-2 for the 50 x 150 mm box. When
    *  alpha2_min > 0 (the ankle cannot pitch the toe up at f2, which the paper reports for the rear
    *  foot) alpha2 = alpha2_min instead of r_h alpha2_min, which would break the limit; likewise
-   *  alpha3 = alpha3_max when alpha3_max < 0. */
-  double ankle_limit_margin = 20.0 * 3.14159265358979323846 / 180.0;
+   *  alpha3 = alpha3_max when alpha3_max < 0. With phase3_lift_follows_foot, the rear ankle
+   *  is the next limit at the higher boxes (passing -75 deg between f2 and f3, where the foot
+   *  rises above both): 30 deg, against 20 before, gives the highest boxes on the bundled HRP-2
+   *  at every depth (meshes/hrp2/README-feasibility.md, "What the planner reaches"). */
+  double ankle_limit_margin = 30.0 * 3.14159265358979323846 / 180.0;
 
   /** Step 7 **decision** (ours): the sole angles alpha2, alpha3 are capped to +-this, rad
    *  (45 deg). HRP-2's wide toe-down ankle range (42 deg relative to a steep shank) can give
@@ -254,6 +257,14 @@ struct StepOverOptions {
    *  plans and certifies with 0.05 to 0.08 (0.02 leaves the rear shank 6.8 mm from the box in
    *  3D, 0.10 finds no plan); 0.06 is inside that range. */
   double phase3_waist_lift = 0.06;
+  /** Step 10 **decision**: the Phase-3 waist lift rises with the rear ankle as it leaves the
+   *  floor (liftFollowingAnkle(): the hip no faster than the ankle, the full lift soon after
+   *  half of it) instead of along the equal-ratio spline through p'1..p'4, which reaches the
+   *  lift only at p'2. The rear knee passes under the hip just after lift-off, over the
+   *  obstacle, and its height there is the hip's height less about the thigh length; the
+   *  spline's hip is still near the waist line at that moment. Falls back to the spline when
+   *  liftFollowingAnkle() finds no fit. false: the spline. */
+  bool phase3_lift_follows_foot = true;
   /** The mirror for Phase 1, **decision**: p1, p2 and p3 this far above the waist line, p4 on
    *  it (the initial double support ends there). A higher waist straightens the stance (rear)
    *  leg, whose knee otherwise leans over the obstacle's near top edge. m, 0: off. */

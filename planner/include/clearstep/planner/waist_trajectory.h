@@ -17,6 +17,7 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <optional>
 #include <vector>
 
 namespace clearstep {
@@ -64,6 +65,27 @@ WaistTrajectory makeEqualRatioWaistTrajectory(const Eigen::Vector3d& p1, const E
 WaistTrajectory makeEqualRatioWaistTrajectory(const Eigen::Vector3d& p1, const Eigen::Vector3d& p4,
                                               const FootTrajectory& foot,
                                               const std::array<double, 4>& z_lift);
+
+/** **Decision** (StepOverOptions::phase3_lift_follows_foot): the waist height of a single-support
+ *  phase whose waist rises by `lift` (m, > 0) as the swing ankle, whose height is `ankle_z`,
+ *  leaves the floor. With z_a0 = ankle_z at its first knot t0 and L(t) = z(t) - waist_z0:
+ *  - from t0, L follows the ankle's own rise, L = ankle_z(t) - z_a0, until it reaches lift / 2
+ *    (on the ankle's first piece);
+ *  - then a quintic takes L from that value, velocity and acceleration to lift with zero
+ *    velocity and acceleration, over the shortest duration tried (2 (lift / 2) / velocity,
+ *    then 10 % longer, 50 tries) that keeps L non-decreasing, at most lift and at most the
+ *    ankle's rise (checked at 101 points);
+ *  - then L = lift until t_end.
+ *  The result is C2. The hip never rises faster than the ankle, so a leg stretched at t0 (the
+ *  rear leg at p'1) is not stretched further by the lift. The paper's constant-height waist
+ *  and the equal-ratio lift (makeEqualRatioWaistTrajectory() with z_lift) raise the hip later,
+ *  when the rear knee has already passed low under it over the obstacle.
+ *  @return nothing when the ankle does not rise lift / 2 within its first piece, or no tried
+ *  duration fits before t_end.
+ *  @throws std::invalid_argument when waist_z0, lift or t_end is not finite, lift <= 0, or
+ *  t_end is not after the ankle's first knot. */
+std::optional<PiecewisePolynomial> liftFollowingAnkle(const PiecewisePolynomial& ankle_z,
+                                                      double waist_z0, double lift, double t_end);
 
 /** One coordinate through three values c0, c_mid, c1 (any unit) at knots t0 < t_mid < t1 (s):
  *  two quartics meeting the 10 conditions -- the value at both ends of each piece (4), C1 and
