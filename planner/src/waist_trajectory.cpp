@@ -138,8 +138,7 @@ std::optional<PiecewisePolynomial> liftFollowingAnkle(const PiecewisePolynomial&
   double D = 2.0 * h / v0;
   for (int attempt = 0; attempt < 50; ++attempt, D *= 1.1) {
     if (!(tc + D < t_end - t0)) return std::nullopt;
-    // Quintic p(u), u in [0, D]: p(0) = p0, p'(0) = v0, p''(0) = a0, p(D) = lift, p'(D) = p''(D) =
-    // 0.
+    // The quintic p(u), u in [0, D]: p, p', p'' = p0, v0, a0 at 0 and lift, 0, 0 at D.
     const double D2 = D * D, D3 = D2 * D;
     const double c3 = (20 * h - 12 * v0 * D - 3 * a0 * D2) / (2 * D3);
     const double c4 = (-30 * h + 16 * v0 * D + 3 * a0 * D2) / (2 * D3 * D);

@@ -75,6 +75,7 @@ StepOverOptions plannerOptions(const PlannerArgs& a) {
                                 a.phase3_start + "'");
   o.phase3_start_from_table = a.phase3_start == "table";
   o.swing_foot_roll = !a.no_foot_roll;
+  o.phase3_lift_follows_foot = !a.no_lift_follows_foot;
   o.close_shank_gap = !a.no_shank_gap;
   o.sagittal_meshes = !a.no_sagittal_meshes;
   o.balance_pitch_joints_only = !a.all_balance_joints;
@@ -229,10 +230,10 @@ void addPlannerOptions(CLI::App& cmd, PlannerArgs& a, bool with_obstacle) {
                  "Step 10: the waist rises this much in Phase 3 as the rear foot lifts (p'2..p'4 "
                  "above the waist line), m")
       ->capture_default_str();
-  cmd.add_flag("--lift-follows-foot,!--no-lift-follows-foot", o.phase3_lift_follows_foot,
-               "Step 10: the Phase-3 waist lift rises with the rear ankle as it leaves the floor "
-               "(the hip no faster than the ankle; default) or, with --no-lift-follows-foot, "
-               "along the spline through p'1..p'4");
+  cmd.add_flag("--no-lift-follows-foot", a.no_lift_follows_foot,
+               "Step 10: raise the Phase-3 waist along the spline through p'1..p'4 instead of "
+               "with the rear ankle as it leaves the floor (the default: the hip no faster than "
+               "the ankle)");
   cmd.add_option("--waist-travel", o.waist_travel_scale,
                  "Step 10: share of eq. (5)'s waist travel in Phases 1 and 3 (0..1)")
       ->capture_default_str();

@@ -27,6 +27,7 @@ struct PlannerArgs {
   std::string p0 = toString(P0Policy::WhenWaistMovesLittle);
   std::string phase3_start = "table";
   bool no_foot_roll = false;
+  bool no_lift_follows_foot = false;
   bool no_shank_gap = false;
   bool no_sagittal_meshes = false;
   bool all_balance_joints = false;
