@@ -119,6 +119,8 @@ void validateStepOverOptions(const StepOverOptions& o) {
   nonNegative("swing_raise_step", o.swing_raise_step);
   nonNegative("phase3_waist_lift", o.phase3_waist_lift);
   nonNegative("phase1_waist_lift", o.phase1_waist_lift);
+  if (!std::isfinite(o.waist_yaw) || o.waist_yaw < 0 || o.waist_yaw > 0.25 * kPi)
+    bad("waist_yaw", o.waist_yaw, "must be in [0, pi/4]");
   nonNegative("swing_max_raise", o.swing_max_raise);
   nonNegative("single_support_com_margin", o.single_support_com_margin);
   nonNegative("floor_tolerance", o.floor_tolerance);
@@ -218,6 +220,8 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
   motion.rear_leg = &rear_leg;
   motion.front_y = front_leg.foot_y;
   motion.rear_y = rear_leg.foot_y;
+  // Positive yaw (about +z) moves the hip at -y forward: the right foot's hip when it swings.
+  motion.yaw = motion.front_y < motion.rear_y ? o.waist_yaw : -o.waist_yaw;
   const PhaseTimes& T = motion.times;
   const std::vector<double> grid = detail::timeGrid(T, o.waypoint_period);
   std::size_t phase2_index = 0, phase3_index = 0;
@@ -347,6 +351,7 @@ PlanResult planStepOver(const Obstacle& obstacle, const RobotModel& model,
     in1.waist_lift = {o.phase1_waist_lift, o.phase1_waist_lift, o.phase1_waist_lift, 0.0};
     in3.waist_lift = {0.0, lift3, lift3, lift3};
     in3.lift_follows_foot = o.phase3_lift_follows_foot;
+    in1.yaw_end = in3.yaw_start = motion.yaw;
     const std::string raise_text = swing_raise[0] > 0 || swing_raise[1] > 0
                                        ? ", swing raise front " + fmt(swing_raise[0]) +
                                              " m, rear " + fmt(swing_raise[1]) + " m"

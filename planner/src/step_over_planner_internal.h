@@ -127,10 +127,11 @@ Eigen::Isometry3d solePose(double ankle_height, double x, double y, double z, do
 /** The swing sole's roll that follows the leg (StepOverOptions::swing_foot_roll): the change
  *  of the roll of the hip-ankle line in the y-z plane since the ankle was on the floor,
  *  beta = phi(z) - phi(h_f), phi = atan2(y_ankle - y_hip, z_hip - z_ankle); 0 whenever the ankle
- *  is at z = h_f. Returns beta and its time derivative from the waist and ankle velocities. */
-void followingRoll(const LegData& leg, double ankle_height, const Eigen::Vector3d& p_WB,
-                   const Eigen::Vector3d& v_WB, double y, double z, double zdot, double& beta,
-                   double& beta_dot);
+ *  is at z = h_f. Returns beta and its time derivative from the waist (pose X_WB, origin velocity
+ *  v_WB, angular velocity w_WB, all in W) and ankle velocities. */
+void followingRoll(const LegData& leg, double ankle_height, const Eigen::Isometry3d& X_WB,
+                   const Eigen::Vector3d& v_WB, const Eigen::Vector3d& w_WB, double y, double z,
+                   double zdot, double& beta, double& beta_dot);
 
 /** The sagittal outline of one leg posed in the world x-z plane. */
 struct PosedLeg {

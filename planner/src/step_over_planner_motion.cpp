@@ -25,19 +25,34 @@ Eigen::Isometry3d translation(const Eigen::Vector3d& p) {
   return X;
 }
 
+/** s(u) = 10 u^3 - 15 u^4 + 6 u^5 (0 to 1 on [0, 1] with zero slope and curvature at both
+ *  ends) or its first or second derivative. */
+double restToRest(double u, int derivative) {
+  switch (derivative) {
+    case 0:
+      return u * u * u * (10 + u * (-15 + 6 * u));
+    case 1:
+      return 30 * u * u * (1 + u * (-2 + u));
+    default:
+      return 60 * u * (1 + u * (-3 + 2 * u));
+  }
+}
+
 std::string at(double t, int part) { return "t = " + fmt(t, 3) + " s (" + partName(part) + ")"; }
 
 /** IK of one leg for the ankle pose and waist, with the velocity and the per-instant checks
  *  (reach, limits, knee bound, speed). */
 Failure solveLegAt(const CheckContext& ctx, const LegData& leg, const Eigen::Vector3d& p_WB,
-                   const Eigen::Vector3d& v_WB, double y, const SagittalPose& pose,
-                   const SagittalPose& vel, double t, int part, LegState& out) {
+                   const Eigen::Vector3d& v_WB, double yaw, double yaw_rate, double y,
+                   const SagittalPose& pose, const SagittalPose& vel, double t, int part,
+                   LegState& out) {
   const RobotData& robot = *ctx.robot;
-  const Eigen::Isometry3d X_WB = translation(p_WB);
+  const Eigen::Isometry3d X_WB = basePose(p_WB, yaw);
+  const Eigen::Vector3d w_WB(0.0, 0.0, yaw_rate);
   double beta_dot = 0;
   out.beta = 0;
   if (ctx.options->swing_foot_roll)
-    followingRoll(leg, robot.ankle_height, p_WB, v_WB, y, pose.z, vel.z, out.beta, beta_dot);
+    followingRoll(leg, robot.ankle_height, X_WB, v_WB, w_WB, y, pose.z, vel.z, out.beta, beta_dot);
   const Eigen::Isometry3d X_WF =
       footLinkPose(leg, robot.ankle_height, pose.x, y, pose.z, pose.alpha, out.beta);
   const Eigen::Isometry3d X_BF = X_WB.inverse() * X_WF;
@@ -105,8 +120,10 @@ Failure solveLegAt(const CheckContext& ctx, const LegData& leg, const Eigen::Vec
       Eigen::AngleAxisd(out.beta, Eigen::Vector3d::UnitX()) * Eigen::Vector3d(0.0, vel.alpha, 0.0);
   const Eigen::Matrix3d R = soleRotation(pose.alpha, out.beta);
   const Eigen::Vector3d v_F = Eigen::Vector3d(vel.x, 0.0, vel.z) + w_F.cross(R * leg.c_AF);
+  // The base's twist carries the leg: v_F = v_WB + w_WB x (p_F - p_WB) + J_v qdot, w_F = w_WB +
+  // J_w qdot.
   Eigen::Matrix<double, 6, 1> rhs;
-  rhs << v_F - v_WB, w_F;
+  rhs << v_F - v_WB - w_WB.cross(X_WF.translation() - p_WB), w_F - w_WB;
   const Eigen::Matrix<double, 6, 1> qdot = out.frames.J.partialPivLu().solve(rhs);
   for (std::size_t k = 0; k < 6; ++k) {
     out.qdot[k] = qdot[static_cast<Eigen::Index>(k)];
@@ -134,13 +151,14 @@ Failure solveLegAt(const CheckContext& ctx, const LegData& leg, const Eigen::Vec
  *  the ankle pitch reaches `limit` is theta + limit (exact in the sagittal plane, where the foot
  *  pitch is the shank pitch plus the ankle pitch; the IK at every waypoint checks the 3D leg). */
 bool soleAngleForAnkle(const CheckContext& ctx, const LegData& leg, const Eigen::Vector3d& p,
-                       double x, double y, double z, double limit, double alpha0, double& alpha,
-                       std::string& message) {
+                       double yaw, double x, double y, double z, double limit, double alpha0,
+                       double& alpha, std::string& message) {
   const RobotData& robot = *ctx.robot;
-  const Eigen::Isometry3d X_WB = translation(p);
+  const Eigen::Isometry3d X_WB = basePose(p, yaw);
   double beta = 0, beta_dot = 0;
   if (ctx.options->swing_foot_roll)
-    followingRoll(leg, robot.ankle_height, p, Eigen::Vector3d::Zero(), y, z, 0.0, beta, beta_dot);
+    followingRoll(leg, robot.ankle_height, X_WB, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                  y, z, 0.0, beta, beta_dot);
   const Eigen::Isometry3d X_BF =
       X_WB.inverse() * footLinkPose(leg, robot.ankle_height, x, y, z, alpha0, beta);
   std::array<double, 6> q{};
@@ -180,6 +198,29 @@ int Motion::partAt(double t) const {
   return kSettle;
 }
 
+double Motion::yawAt(double t, int derivative) const {
+  // The rest-to-rest quintic from 0 to `yaw` over Phase 1 and back over Phase 3.
+  auto s = [derivative](double u, double h) {
+    return restToRest(u, derivative) / std::pow(h, derivative);
+  };
+  const int part = partAt(t);
+  if (yaw == 0 || part == kApproach || part == kSettle) return 0;
+  if (part == kPhase2) return derivative == 0 ? yaw : 0;
+  if (part == kPhase1) {
+    const double h = times.phase2_start - times.phase1_start;
+    return yaw * s(std::clamp((t - times.phase1_start) / h, 0.0, 1.0), h);
+  }
+  const double h = times.settle_start - times.phase3_start;
+  const double u = std::clamp((t - times.phase3_start) / h, 0.0, 1.0);
+  return derivative == 0 ? yaw * (1 - s(u, h)) : -yaw * s(u, h);
+}
+
+Eigen::Isometry3d basePose(const Eigen::Vector3d& p, double yaw) {
+  Eigen::Isometry3d X = translation(p);
+  if (yaw != 0) X.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return X;
+}
+
 PhaseTimes phaseTimes(const PhaseDurations& d) {
   PhaseTimes t;
   t.approach_start = 0;
@@ -210,13 +251,15 @@ Failure evaluateSample(const CheckContext& ctx, const Motion& m, double t, Sampl
   const WaistTrajectory& w = m.waist[static_cast<std::size_t>(out.part)];
   out.p_WB = w.at(t);
   out.v_WB = w.at(t, 1);
+  out.yaw = m.yawAt(t);
+  out.yaw_rate = m.yawAt(t, 1);
   out.front_pose = m.front.at(t);
   out.rear_pose = m.rear.at(t);
-  if (Failure f = solveLegAt(ctx, *m.front_leg, out.p_WB, out.v_WB, m.front_y, out.front_pose,
-                             m.front.at(t, 1), t, out.part, out.front))
+  if (Failure f = solveLegAt(ctx, *m.front_leg, out.p_WB, out.v_WB, out.yaw, out.yaw_rate,
+                             m.front_y, out.front_pose, m.front.at(t, 1), t, out.part, out.front))
     return f;
-  if (Failure f = solveLegAt(ctx, *m.rear_leg, out.p_WB, out.v_WB, m.rear_y, out.rear_pose,
-                             m.rear.at(t, 1), t, out.part, out.rear))
+  if (Failure f = solveLegAt(ctx, *m.rear_leg, out.p_WB, out.v_WB, out.yaw, out.yaw_rate, m.rear_y,
+                             out.rear_pose, m.rear.at(t, 1), t, out.part, out.rear))
     return f;
   const StepOverOptions& o = *ctx.options;
   for (const auto& [leg, state] :
@@ -280,11 +323,12 @@ bool comAtPhase2End(const CheckContext& ctx, const Motion& m, const Eigen::Vecto
        {std::tuple<const LegData*, double, double>{m.rear_leg, rear_x, m.rear_y},
         std::tuple<const LegData*, double, double>{m.front_leg, front_x, m.front_y}}) {
     const SagittalPose pose{x, h_f, 0.0};
-    if (solveLegAt(ctx, *leg, p, Eigen::Vector3d::Zero(), y, pose, rest, 0.0, kPhase2, s))
+    if (solveLegAt(ctx, *leg, p, Eigen::Vector3d::Zero(), m.yaw, 0.0, y, pose, rest, 0.0, kPhase2,
+                   s))
       return false;
     for (std::size_t k = 0; k < 6; ++k) q[leg->chain.q[k]] = s.q[k];
   }
-  com = centerOfMass(*robot.model, forwardKinematics(*robot.model, translation(p), q));
+  com = centerOfMass(*robot.model, forwardKinematics(*robot.model, basePose(p, m.yaw), q));
   return true;
 }
 
@@ -297,7 +341,8 @@ Failure phase2EndCheck(const CheckContext& ctx, const Motion& m, const Eigen::Ve
        {std::tuple<const LegData*, double, double>{m.rear_leg, 0.0, m.rear_y},
         std::tuple<const LegData*, double, double>{m.front_leg, s_l, m.front_y}}) {
     const SagittalPose pose{x, h_f, 0.0};
-    if (Failure f = solveLegAt(ctx, *leg, p, Eigen::Vector3d::Zero(), y, pose, rest, t, part, s)) {
+    if (Failure f = solveLegAt(ctx, *leg, p, Eigen::Vector3d::Zero(), m.yawAt(t), 0.0, y, pose,
+                               rest, t, part, s)) {
       f.message = std::string("step 11: with the waist at ") + label + " = (" + fmt(p.x()) + ", " +
                   fmt(p.y()) + ", " + fmt(p.z()) + ") m: " + f.message;
       return f;
@@ -351,14 +396,21 @@ SwingPlan planSwing(const CheckContext& ctx, const Obstacle& obstacle, const Swi
         Eigen::Vector2d(ip.f3.x, ip.f3.z), Eigen::Vector2d(f4.x, f4.z)};
     std::array<Eigen::Vector3d, 4> p = equalRatioWaistPoints(in.waist_start, in.waist_end, poly);
     for (std::size_t i = 0; i < 4; ++i) p[i].z() += in.waist_lift[i];
+    // The pelvis yaw at f2 and f3, at their chord-length fractions of the polyline.
+    const double l12 = (poly[1] - poly[0]).norm(), l23 = (poly[2] - poly[1]).norm();
+    const double length = l12 + l23 + (poly[3] - poly[2]).norm();
+    auto yawAt = [&](double u) {
+      return in.yaw_start + restToRest(u, 0) * (in.yaw_end - in.yaw_start);
+    };
+    const double yaw2 = yawAt(l12 / length), yaw3 = yawAt((l12 + l23) / length);
     std::string why;
-    if (!soleAngleForAnkle(ctx, leg, p[1], ip.f2.x, in.foot_y, ip.f2.z, target2, ip.f2.alpha,
+    if (!soleAngleForAnkle(ctx, leg, p[1], yaw2, ip.f2.x, in.foot_y, ip.f2.z, target2, ip.f2.alpha,
                            out.alpha2_limit, why)) {
       out.message = "step 7: at f2 = (" + fmt(ip.f2.x) + ", " + fmt(ip.f2.z) +
                     ") m with the waist at x = " + fmt(p[1].x()) + " m: " + why;
       return out;
     }
-    if (!soleAngleForAnkle(ctx, leg, p[2], ip.f3.x, in.foot_y, ip.f3.z, target3, ip.f3.alpha,
+    if (!soleAngleForAnkle(ctx, leg, p[2], yaw3, ip.f3.x, in.foot_y, ip.f3.z, target3, ip.f3.alpha,
                            out.alpha3_limit, why)) {
       out.message = "step 7: at f3 = (" + fmt(ip.f3.x) + ", " + fmt(ip.f3.z) +
                     ") m with the waist at x = " + fmt(p[2].x()) + " m: " + why;
@@ -530,7 +582,7 @@ BalancePass balancePass(const CheckContext& ctx, const Motion& m,
   };
   Eigen::VectorXd q = robot.q_stand;
   configuration(samples[0], q);
-  Eigen::Vector3d com = balancer.centerOfMass(translation(samples[0].p_WB), q);
+  Eigen::Vector3d com = balancer.centerOfMass(basePose(samples[0].p_WB, samples[0].yaw), q);
   const Eigen::Vector2d c_start = com.head<2>();
   // The resolved momentum control pass.
   for (std::size_t k = 0; k < n; ++k) {
@@ -557,7 +609,7 @@ BalancePass balancePass(const CheckContext& ctx, const Motion& m,
     }
     const Sample& next = samples[k + 1];
     configuration(next, q);
-    const Eigen::Isometry3d X_WB = translation(next.p_WB);
+    const Eigen::Isometry3d X_WB = basePose(next.p_WB, next.yaw);
     com = balancer.step(X_WB, q, com.head<2>(), target, next.t - s.t, robot.q_stand).com_after;
   }
 
@@ -606,7 +658,7 @@ BalancePass balancePass(const CheckContext& ctx, const Motion& m,
   SelfClearanceMemo memo;  // each pair's iterate and bound, carried from waypoint to waypoint
   for (std::size_t k = 0; k < n; ++k) {
     const Sample& s = samples[k];
-    const Eigen::Vector3d c = balancer.centerOfMass(translation(s.p_WB), out.q[k]);
+    const Eigen::Vector3d c = balancer.centerOfMass(basePose(s.p_WB, s.yaw), out.q[k]);
     if (sc) {
       std::string pair;
       const double d =
@@ -660,6 +712,7 @@ Plan assemblePlan(const CheckContext& ctx, const Motion& m, const std::vector<Sa
     const Sample& s = samples[k];
     w.t = s.t;
     w.p_WB = s.p_WB;
+    w.R_WB = Eigen::Quaterniond(Eigen::AngleAxisd(s.yaw, Eigen::Vector3d::UnitZ()));
     w.v_WB = s.v_WB;
     w.q = b.q[k];
     w.qdot = Eigen::VectorXd::Zero(model.nq());
@@ -718,7 +771,7 @@ Plan assemblePlan(const CheckContext& ctx, const Motion& m, const std::vector<Sa
   waist.X_WF.reserve(n);
   for (const Sample& s : samples) {
     waist.t.push_back(s.t);
-    waist.X_WF.push_back(translation(s.p_WB));
+    waist.X_WF.push_back(basePose(s.p_WB, s.yaw));
   }
   plan.targets.push_back(std::move(waist));
   return plan;

@@ -31,9 +31,17 @@ struct Motion {
   double rear_com_y = 0, front_com_y = 0;
   const LegData* front_leg = nullptr;
   const LegData* rear_leg = nullptr;
+  /** Signed pelvis yaw of Phases 1-3 (StepOverOptions::waist_yaw, positive about +z), rad. */
+  double yaw = 0;
   /** The part containing t (the later one at a boundary). */
   int partAt(double t) const;
+  /** The pelvis yaw at t (derivative 0) or its first or second time derivative: 0 in the
+   *  approach and the settle, `yaw` in Phase 2, rest-to-rest quintics in Phases 1 and 3. */
+  double yawAt(double t, int derivative = 0) const;
 };
+
+/** The base pose with its origin at p and turned by `yaw` about +z. */
+Eigen::Isometry3d basePose(const Eigen::Vector3d& p, double yaw);
 
 /** One leg at one instant: joint positions and velocities (chain order) and link frames. */
 struct LegState {
@@ -48,6 +56,7 @@ struct Sample {
   double t = 0;
   int part = 0;
   Eigen::Vector3d p_WB = Eigen::Vector3d::Zero(), v_WB = Eigen::Vector3d::Zero();
+  double yaw = 0, yaw_rate = 0;        ///< pelvis yaw about +z, rad, rad/s
   SagittalPose front_pose, rear_pose;  ///< ankle (x, z, alpha) of each foot
   LegState front, rear;
 };
@@ -92,8 +101,9 @@ struct CheckContext {
  *  steps 11/12/14 at that instant (limits, knee bound, speeds, sagittal collision, floor). */
 Failure evaluateSample(const CheckContext& ctx, const Motion& motion, double t, Sample& out);
 
-/** The whole-body CoM (standing upper body) with the waist at p and the feet flat on the floor
- *  at rear_x and front_x; false when a leg cannot reach. */
+/** The whole-body CoM (standing upper body) with the waist at p (turned by Motion::yaw, as it
+ *  is at p4 and p'1) and the feet flat on the floor at rear_x and front_x; false when a leg
+ *  cannot reach. */
 bool comAtPhase2End(const CheckContext& ctx, const Motion& m, const Eigen::Vector3d& p,
                     double rear_x, double front_x, Eigen::Vector3d& com);
 
@@ -133,6 +143,9 @@ struct SwingInputs {
   /** waist_lift[1..3] (equal, waist_lift[0] = 0) is reached by liftFollowingAnkle() instead
    *  of the spline (StepOverOptions::phase3_lift_follows_foot) */
   bool lift_follows_foot = false;
+  /** Pelvis yaw at the phase's start and end (Motion::yawAt()), rad; step 7 uses it at the
+   *  chord-length fractions of f2 and f3. */
+  double yaw_start = 0, yaw_end = 0;
 };
 
 SwingPlan planSwing(const CheckContext& ctx, const Obstacle& obstacle, const SwingInputs& in);

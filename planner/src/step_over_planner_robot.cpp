@@ -231,13 +231,15 @@ Eigen::Isometry3d footLinkPose(const LegData& leg, double ankle_height, double x
   return solePose(ankle_height, x, y, z, alpha, beta) * leg.X_FS.inverse();
 }
 
-void followingRoll(const LegData& leg, double ankle_height, const Eigen::Vector3d& p_WB,
-                   const Eigen::Vector3d& v_WB, double y, double z, double zdot, double& beta,
-                   double& beta_dot) {
-  const double a = y - (p_WB.y() + leg.p_BH.y());
-  const double b = p_WB.z() + leg.p_BH.z() - z;
-  const double bg = p_WB.z() + leg.p_BH.z() - ankle_height;
-  const double adot = -v_WB.y(), bdot = v_WB.z() - zdot, bgdot = v_WB.z();
+void followingRoll(const LegData& leg, double ankle_height, const Eigen::Isometry3d& X_WB,
+                   const Eigen::Vector3d& v_WB, const Eigen::Vector3d& w_WB, double y, double z,
+                   double zdot, double& beta, double& beta_dot) {
+  const Eigen::Vector3d r = X_WB.linear() * leg.p_BH;  // waist origin -> hip, in W
+  const Eigen::Vector3d p_WH = X_WB.translation() + r, v_WH = v_WB + w_WB.cross(r);
+  const double a = y - p_WH.y();
+  const double b = p_WH.z() - z;
+  const double bg = p_WH.z() - ankle_height;
+  const double adot = -v_WH.y(), bdot = v_WH.z() - zdot, bgdot = v_WH.z();
   beta = std::atan2(a, b) - std::atan2(a, bg);
   beta_dot = (b * adot - a * bdot) / (a * a + b * b) - (bg * adot - a * bgdot) / (a * a + bg * bg);
 }

@@ -103,17 +103,28 @@ TEST(StepOverPlannerParts, SoleFramesAndTheFollowingRoll) {
   EXPECT_LT((S * Eigen::Vector3d(0, 0, h_f) - Eigen::Vector3d(0.2, -0.095, 0.3)).norm(), 1e-15);
   const Eigen::Isometry3d F = detail::footLinkPose(leg, h_f, 0.2, -0.095, 0.3, 0.3, -0.1);
   EXPECT_LT(((F * leg.X_FS).matrix() - S.matrix()).norm(), 1e-14);
-  // The roll is zero on the floor and its rate matches finite differences.
+  // The roll is zero on the floor and its rate matches finite differences, for a base that
+  // translates and (second case) turns about the vertical.
   const Eigen::Vector3d p(0.1, 0.095, 0.59), v(0.05, 0.02, -0.01);
-  double beta = 1, rate = 1;
-  detail::followingRoll(leg, h_f, p, v, -0.095, h_f, 0.0, beta, rate);
-  EXPECT_EQ(beta, 0.0);
   const double z = 0.3, zdot = 0.2, dt = 1e-6;
-  detail::followingRoll(leg, h_f, p, v, -0.095, z, zdot, beta, rate);
-  double b1 = 0, b2 = 0, unused = 0;
-  detail::followingRoll(leg, h_f, p + v * dt, v, -0.095, z + zdot * dt, zdot, b1, unused);
-  detail::followingRoll(leg, h_f, p - v * dt, v, -0.095, z - zdot * dt, zdot, b2, unused);
-  EXPECT_NEAR(rate, (b1 - b2) / (2 * dt), 1e-7);
+  double beta = 1, rate = 1;
+  for (const double yaw_rate : {0.0, 0.4}) {
+    const double yaw = yaw_rate == 0 ? 0.0 : 0.3;
+    auto X = [&](double s) {
+      Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+      T.translation() = p + v * s;
+      T.linear() = Eigen::AngleAxisd(yaw + yaw_rate * s, Eigen::Vector3d::UnitZ()).matrix();
+      return T;
+    };
+    const Eigen::Vector3d w(0, 0, yaw_rate);
+    detail::followingRoll(leg, h_f, X(0), v, w, -0.095, h_f, 0.0, beta, rate);
+    EXPECT_EQ(beta, 0.0);
+    detail::followingRoll(leg, h_f, X(0), v, w, -0.095, z, zdot, beta, rate);
+    double b1 = 0, b2 = 0, unused = 0;
+    detail::followingRoll(leg, h_f, X(dt), v, w, -0.095, z + zdot * dt, zdot, b1, unused);
+    detail::followingRoll(leg, h_f, X(-dt), v, w, -0.095, z - zdot * dt, zdot, b2, unused);
+    EXPECT_NEAR(rate, (b1 - b2) / (2 * dt), 1e-7) << "yaw rate " << yaw_rate;
+  }
   EXPECT_LT(beta, 0.0) << "the right foot rolls outwards as it rises";
 }
 

@@ -83,6 +83,7 @@ StepOverOptions plannerOptions(const PlannerArgs& a) {
   o.ankle_limit_margin = a.ankle_margin_deg * kDeg;
   o.max_sole_angle = a.max_sole_deg * kDeg;
   o.min_knee_flexion = a.min_knee_deg * kDeg;
+  o.waist_yaw = a.waist_yaw_deg * kDeg;
   o.balance.limit_margin = a.limit_margin_deg * kDeg;
   o.balance.max_deviation = a.max_deviation_deg * kDeg;
   if (std::isfinite(a.margin)) {
@@ -165,6 +166,7 @@ void addPlannerOptions(CLI::App& cmd, PlannerArgs& a, bool with_obstacle) {
   a.ankle_margin_deg = o.ankle_limit_margin / kDeg;
   a.max_sole_deg = o.max_sole_angle / kDeg;
   a.min_knee_deg = o.min_knee_flexion / kDeg;
+  a.waist_yaw_deg = o.waist_yaw / kDeg;
   a.limit_margin_deg = o.balance.limit_margin / kDeg;
   a.max_deviation_deg = o.balance.max_deviation / kDeg;
   if (with_obstacle) {
@@ -234,6 +236,11 @@ void addPlannerOptions(CLI::App& cmd, PlannerArgs& a, bool with_obstacle) {
                "Step 10: raise the Phase-3 waist along the spline through p'1..p'4 instead of "
                "with the rear ankle as it leaves the floor (the default: the hip no faster than "
                "the ankle)");
+  cmd.add_option("--waist-yaw", a.waist_yaw_deg,
+                 "Step 10 (ours, not the paper's): the pelvis turns about the vertical by this "
+                 "angle in Phase 1 so that the swing leg's hip leads, holds it in Phase 2 and "
+                 "turns back in Phase 3, deg (0..45; 0: off)")
+      ->capture_default_str();
   cmd.add_option("--waist-travel", o.waist_travel_scale,
                  "Step 10: share of eq. (5)'s waist travel in Phases 1 and 3 (0..1)")
       ->capture_default_str();

@@ -33,7 +33,7 @@ struct PlannerArgs {
   bool all_balance_joints = false;
   // Angles on the command line in degrees.
   double sole_tolerance_deg = 0, ankle_margin_deg = 0, max_sole_deg = 0, min_knee_deg = 0,
-         limit_margin_deg = 0, max_deviation_deg = 0;
+         waist_yaw_deg = 0, limit_margin_deg = 0, max_deviation_deg = 0;
   StepOverOptions options;
 };
 

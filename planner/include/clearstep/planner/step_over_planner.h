@@ -265,6 +265,14 @@ struct StepOverOptions {
    *  spline's hip is still near the waist line at that moment. Falls back to the spline when
    *  liftFollowingAnkle() finds no fit. false: the spline. */
   bool phase3_lift_follows_foot = true;
+  /** Step 10 extension, **our decision** (the paper's waist keeps its orientation): the pelvis
+   *  turns about the vertical by this angle during Phase 1, so that the swing leg's hip leads
+   *  and the stance leg's hip trails (rest-to-rest quintic from 0 at p1 to the full angle at
+   *  p4), holds it through Phase 2 and turns back over Phase 3 (full angle at p'1, 0 at p'4).
+   *  The hip yaw joints keep the feet pointing along x. With the hips 2a apart it moves each
+   *  hip a sin(yaw) along x: the front foot comes within reach of a higher waist at p4 and the
+   *  stance knee stays further behind the obstacle. rad, in [0, pi/4]; 0: off (the paper's). */
+  double waist_yaw = 0.0;
   /** The mirror for Phase 1, **decision**: p1, p2 and p3 this far above the waist line, p4 on
    *  it (the initial double support ends there). A higher waist straightens the stance (rear)
    *  leg, whose knee otherwise leans over the obstacle's near top edge. m, 0: off. */
