@@ -341,6 +341,9 @@ case("obstacle_cli_negative_depth",
 case("obstacle_cli_nan_height",
      ["plan", "--depth", "0.05", "--height", "nan", "-o", "{out}/plan.json"],
      ["--height"], output="plan.json")
+case("plan_cli_waist_yaw_out_of_range",
+     ["plan", "--depth", "0.05", "--height", "0.1", "--waist-yaw", "50", "-o", "{out}/plan.json"],
+     ["--waist-yaw", "50", "45"], output="plan.json")
 
 # ------------------------------------------------------------------------------------------
 # Plans (`clearstep verify PLAN --json OUT`, against the bundled HRP-2)

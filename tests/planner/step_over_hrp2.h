@@ -107,4 +107,19 @@ inline StepOverOptions paperOptions() {
   return o;
 }
 
+/** The options with which the paper's Fig. 8 box (50 x 200 mm) plans on the bundled HRP-2
+ *  (found by a random search over the planner's options, 6 of 120 combinations planned; this
+ *  is the shortest of the working sets): the pelvis turned 20 deg toward the swing hip
+ *  (StepOverOptions::waist_yaw), a 5 mm sagittal clearance, 10 mm step-8 margins and an 80 mm
+ *  Phase-3 lift. The clearance cannot be the default 10 mm: eq. (3) puts the landing heel
+ *  (s_l - w - d1 - d2)(1 - r_h)/2 = 5.9 mm from the far face at r_h = 0.90. */
+inline StepOverOptions fig8Options() {
+  StepOverOptions o;
+  o.waist_yaw = 20.0 * 3.14159265358979323846 / 180.0;
+  o.sagittal_clearance = 0.005;
+  o.interior.delta_x = o.interior.delta_z = o.interior.delta_x_far = o.interior.delta_z_far = 0.01;
+  o.phase3_waist_lift = 0.08;
+  return o;
+}
+
 }  // namespace clearstep::test

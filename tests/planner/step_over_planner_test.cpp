@@ -433,27 +433,86 @@ TEST(StepOverPlanner, Box50x170NeedsTheLiftThatFollowsTheRearFoot) {
   EXPECT_GT(tr.phase3.at(t0 + 0.5).z(), equal_ratio.at(t0 + 0.5).z() + 0.005);
 }
 
-// Disabled, a known open problem (the session note gives the numbers): on the bundled HRP-2 the
-// 200 mm box is r_h = 0.90 of our h_max(50 mm) = 221.9 mm, and the rear stance shank, whose knee
-// protrudes 0.118 m, comes within 10 mm of the obstacle in the approach and Phase 1 at every
-// step length; shrinking the step (step 12) moves the obstacle closer to it. Measured
-// 2026-12-17: it stays infeasible with --clearance 0 (the stance shank mesh touches the box at
-// t = 4.15 s, the end of Phase 1), with the outline-only check at clearance 0, with --min-knee 5,
-// with --phase1-waist-lift 0.03 or 0.06 and with --waist-travel 0 or 0.5: at p4 a waist far
-// enough back (or high enough) for the stance knee leaves the front foot out of reach.
-// 2026-12-18: with the Phase-3 lift rising with the rear ankle and a 30 deg ankle margin the
-// highest 50 mm deep box the defaults plan is 170 mm (160 mm before). At 190 and 200 mm the end
-// of Phase 1 binds: the stance shank 10.44 mm from the box at waist 599.5 mm, the front knee
-// below its 15 deg bound 5 mm higher (meshes/hrp2/README-feasibility.md, "Where the planner
-// loses to the model").
-TEST(StepOverPlanner, DISABLED_Box50x200Plans) {
-  const PlanResult r =
-      planStepOver(Obstacle{0.05, 0.20, 1.0}, hrp2().model, hrp2().profile, hrp2().lookup);
-  std::cout << "[ 50 x 200 ] r_h = " << r.summary.height_ratio << ", "
-            << (r.feasible ? "planned" : "infeasible: " + r.reason) << "\n";
+// The paper's Fig. 8 box, r_h = 0.90 of our h_max(50 mm) = 221.9 mm. With the defaults it has no
+// plan: the stance (rear) knee comes within 10 mm of the near top edge in Phase 1 at every
+// waist height that leaves the front foot in reach at p4 (meshes/hrp2/README-feasibility.md,
+// "Where the planner loses to the model"). Turning the pelvis (StepOverOptions::waist_yaw)
+// moves the front hip forward and the stance hip back by 60 mm sin(yaw) each, which removes
+// that bind; test::fig8Options() gives the rest.
+TEST(StepOverPlanner, Box50x200PlansWithTheTurnedWaist) {
+  const Obstacle box{0.05, 0.20, 1.0};
+  const StepOverOptions o = test::fig8Options();
+  const PlanResult r = planStepOver(box, hrp2().model, hrp2().profile, hrp2().lookup, o);
   ASSERT_TRUE(r.feasible) << describe(r);
-  const StepOverChecks c = checkStepOverPlan(*r.plan, hrp2().model, hrp2().profile);
-  EXPECT_TRUE(c.ok()) << c.failure_count << " failing samples";
+  StepOverCheckOptions c;
+  c.sagittal_clearance = o.sagittal_clearance;
+  const StepOverChecks checks = checkStepOverPlan(*r.plan, hrp2().model, hrp2().profile, c);
+  EXPECT_TRUE(checks.ok()) << checks.failure_count << " failing samples";
+  // Eq. (3) leaves the landing heel (s_l - w - d1 - d2)(1 - r_h)/2 before the far face: the
+  // reason the default 10 mm clearance cannot hold here.
+  const StepOverParameters& P = *r.plan->parameters;
+  const double d1 = hrp2().profile.toe_length, d2 = hrp2().profile.heel_length;
+  const double gap = P.step_length - d2 - (P.obstacle_distance + box.depth);
+  EXPECT_NEAR(gap, (P.step_length - box.depth - d1 - d2) * (1 - r.summary.height_ratio) / 2, 1e-12);
+  EXPECT_LT(gap, 0.01);
+  EXPECT_GT(gap, o.sagittal_clearance);
+  std::cout << "[ 50 x 200, waist yaw 20 deg ] s_l " << P.step_length * 1000 << " mm, waist "
+            << r.summary.waist_height * 1000 << " mm (paper: 590 mm), landing heel " << gap * 1000
+            << " mm from the far face\n";
+  // Without the turn the same options find no plan.
+  StepOverOptions straight = o;
+  straight.waist_yaw = 0;
+  EXPECT_FALSE(planStepOver(box, hrp2().model, hrp2().profile, hrp2().lookup, straight).feasible);
+}
+
+// StepOverOptions::waist_yaw: the base turns by Rz(yaw(t)), 0 before Phase 1 and after Phase 3,
+// the full angle through Phase 2, monotone in between; each hip moves a sin(yaw) along x (a the
+// hip's lateral offset); the sign follows the swing foot.
+TEST(StepOverPlanner, WaistYawTurnsThePelvisAndMovesEachHipBySinYaw) {
+  const double yaw = 20 * kPi / 180;
+  for (const SwingFoot swing : {SwingFoot::Right, SwingFoot::Left}) {
+    StepOverOptions o;
+    o.waist_yaw = yaw;
+    o.swing_foot = swing;
+    o.waypoint_period = 0.05;
+    const PlanResult r =
+        planStepOver(Obstacle{0.05, 0.15, 1.0}, hrp2().model, hrp2().profile, hrp2().lookup, o);
+    ASSERT_TRUE(r.feasible) << describe(r);
+    const double sign = swing == SwingFoot::Right ? 1.0 : -1.0;
+    const auto& sup = r.plan->support();
+    ASSERT_EQ(sup.size(), 5u);
+    double last = 0;
+    for (const PlanWaypoint& w : r.plan->waypoints()) {
+      const Eigen::AngleAxisd aa(w.R_WB);
+      const double angle = aa.angle() < 1e-15 ? 0.0 : aa.angle() * aa.axis().z();
+      EXPECT_LT((aa.angle() * aa.axis() - angle * Eigen::Vector3d::UnitZ()).norm(), 1e-12);
+      if (w.t <= sup[1].t_begin || w.t >= sup[3].t_end) {
+        EXPECT_NEAR(angle, 0.0, 1e-12) << "t = " << w.t;
+      } else if (w.t >= sup[2].t_begin && w.t <= sup[2].t_end) {
+        EXPECT_NEAR(angle, sign * yaw, 1e-12) << "t = " << w.t;
+      } else if (w.t < sup[2].t_begin) {
+        EXPECT_GE(sign * angle, sign * last - 1e-12) << "t = " << w.t;
+      } else {
+        EXPECT_LE(sign * angle, sign * last + 1e-12) << "t = " << w.t;
+      }
+      last = angle;
+    }
+    const PlanState s = r.plan->state(0.5 * (sup[2].t_begin + sup[2].t_end));
+    const RobotModel& model = hrp2().model;
+    const auto X = forwardKinematics(model, s.X_WB, modelQ(model, *r.plan, s.q));
+    auto hipX = [&](const char* link) {
+      return X[static_cast<std::size_t>(model.linkIndex(link))].translation().x() -
+             s.X_WB.translation().x();
+    };
+    // a: the hip's lateral offset from the waist origin, from the model at zero posture.
+    const auto X0 =
+        forwardKinematics(model, Eigen::Isometry3d::Identity(), Eigen::VectorXd::Zero(model.nq()));
+    const double a =
+        std::abs(X0[static_cast<std::size_t>(model.linkIndex("RLEG_LINK0"))].translation().y());
+    ASSERT_GT(a, 0.01);
+    EXPECT_NEAR(hipX("RLEG_LINK0"), sign * a * std::sin(yaw), 1e-9);
+    EXPECT_NEAR(hipX("LLEG_LINK0"), -sign * a * std::sin(yaw), 1e-9);
+  }
 }
 
 TEST(StepOverPlanner, LeftFootFirstMirrorsTheSupport) {
@@ -561,6 +620,13 @@ TEST(StepOverPlanner, BadInputThrows) {
   nan_table.step_length = [](double) { return std::nan(""); };
   EXPECT_THROW(planStepOver(Obstacle{0.05, 0.15, 1.0}, R.model, R.profile, nan_table),
                std::runtime_error);
+  for (const double yaw : {-0.1, 0.9, std::nan("")}) {
+    o = StepOverOptions{};
+    o.waist_yaw = yaw;
+    EXPECT_THROW(planStepOver(Obstacle{0.05, 0.15, 1.0}, R.model, R.profile, R.lookup, o),
+                 std::invalid_argument)
+        << yaw;
+  }
   EXPECT_EQ(p0PolicyFromString("always"), P0Policy::Always);
   EXPECT_THROW(p0PolicyFromString("sometimes"), std::invalid_argument);
 }

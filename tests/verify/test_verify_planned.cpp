@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 
@@ -18,10 +19,12 @@ const test::Hrp2Planning& hrp2() {
   return *r;
 }
 
-VerificationReport verifyPlanned(const Plan& plan) {
+VerificationReport verifyPlanned(const Plan& plan,
+                                 double obstacle_margin = VerifyOptions{}.obstacle_margin_m) {
   Scene scene;
   scene.obstacles.push_back(obstacleBox(*plan.obstacle, *plan.obstacle_x));
   VerifyOptions o;  // default margins: obstacle 10 mm, self 5 mm
+  o.obstacle_margin_m = obstacle_margin;
   // The sampled checks (limits, balance, stance, sagittal table) at 10 ms instead of 1 ms to
   // keep the test short; the certified collision check is continuous-time either way.
   o.sample_period_s = 0.01;
@@ -86,9 +89,27 @@ TEST(VerifyPlanned, Box20x150PlannedWithARaisedWaistIsCertifiedSafe) {
   expectCertified(Obstacle{0.02, 0.15, 1.0}, true);
 }
 
-// The contract for the paper's boxes: whatever the planner accepts, verify() certifies.
-TEST(VerifyPlanned, AcceptedBox50x200IsCertifiedSafe) {
-  expectCertified(Obstacle{0.05, 0.20, 1.0});
+// The paper's Fig. 8 box, planned with the turned waist and a 5 mm clearance
+// (test::fig8Options()): certified safe at a 5 mm obstacle margin, and not at the default
+// 10 mm, which eq. (3)'s landing heel (5.9 mm from the far face) cannot meet.
+TEST(VerifyPlanned, Box50x200WithTheTurnedWaistIsCertifiedSafeAt5mm) {
+  const StepOverOptions o = test::fig8Options();
+  const PlanResult r =
+      planStepOver(Obstacle{0.05, 0.20, 1.0}, hrp2().model, hrp2().profile, hrp2().lookup, o);
+  ASSERT_TRUE(r.feasible) << r.reason;
+  const VerificationReport v = verifyPlanned(*r.plan, o.sagittal_clearance);
+  EXPECT_EQ(v.verdict, Verdict::CertifiedSafe) << v.summary;
+  EXPECT_DOUBLE_EQ(v.certified_fraction, 1.0);
+  EXPECT_TRUE(v.violations.empty());
+  double closest = 1;
+  for (const PairResult& p : v.pairs) {
+    EXPECT_GE(p.min_distance, p.margin) << p.a << " / " << p.b;
+    if (p.a == "obstacle" || p.b == "obstacle") closest = std::min(closest, p.min_distance);
+  }
+  EXPECT_LT(closest, 0.01);
+  EXPECT_EQ(verifyPlanned(*r.plan).verdict, Verdict::Unsafe);
+  std::cout << "[ 50 x 200, waist yaw 20 deg ] closest link-obstacle " << closest * 1000
+            << " mm: " << toString(v.verdict) << " at a 5 mm margin\n";
 }
 
 }  // namespace

@@ -240,7 +240,8 @@ void addPlannerOptions(CLI::App& cmd, PlannerArgs& a, bool with_obstacle) {
                  "Step 10 (ours, not the paper's): the pelvis turns about the vertical by this "
                  "angle in Phase 1 so that the swing leg's hip leads, holds it in Phase 2 and "
                  "turns back in Phase 3, deg (0..45; 0: off)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 45.0));
   cmd.add_option("--waist-travel", o.waist_travel_scale,
                  "Step 10: share of eq. (5)'s waist travel in Phases 1 and 3 (0..1)")
       ->capture_default_str();
