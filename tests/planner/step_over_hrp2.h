@@ -104,6 +104,7 @@ inline StepOverOptions paperOptions() {
   // together with the Phase-3 lift (StepOverOptions::ankle_limit_margin), and without that lift
   // 25 deg or more leaves this box without a plan.
   o.ankle_limit_margin = 20.0 * 3.14159265358979323846 / 180.0;
+  o.waist_yaw = 0.0;  // the paper's waist keeps its orientation
   return o;
 }
 

@@ -377,12 +377,16 @@ TEST(StepOverPlanner, Box50x150P0RaiseWhenTheWaistMovesLittle) {
 // plan passes its own checks at every 1 ms. (It was the 50 x 160 mm box before the Phase-3 lift
 // followed the rear foot, StepOverOptions::phase3_lift_follows_foot; that box now plans without.)
 TEST(StepOverPlanner, Box20x150RearShankRaisesTheWaistInsteadOfShrinkingTheStep) {
+  // With the waist not turned (StepOverOptions::waist_yaw = 0): turned 15 deg, the box plans
+  // without the raise.
   const Obstacle box{0.02, 0.15, 1.0};
-  StepOverOptions off;
+  StepOverOptions on;
+  on.waist_yaw = 0;
+  StepOverOptions off = on;
   off.shank_collision_max_raise = 0.0;
   const PlanResult without = planStepOver(box, hrp2().model, hrp2().profile, hrp2().lookup, off);
   EXPECT_FALSE(without.feasible) << "plans without the raise: the test no longer shows it";
-  const PlanResult r = planStepOver(box, hrp2().model, hrp2().profile, hrp2().lookup);
+  const PlanResult r = planStepOver(box, hrp2().model, hrp2().profile, hrp2().lookup, on);
   ASSERT_TRUE(r.feasible) << describe(r);
   bool raised = false;
   for (const PlanAttempt& a : r.log)

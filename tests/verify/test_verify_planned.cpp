@@ -83,10 +83,10 @@ TEST(VerifyPlanned, Box50x170HighestDefaultBoxIsCertifiedSafe) {
   expectCertified(Obstacle{0.05, 0.17, 1.0}, true);
 }
 
-// A box the defaults plan only with the waist started higher for the rear shank
-// (StepOverOptions::shank_collision_max_raise): certified like the others.
-TEST(VerifyPlanned, Box20x150PlannedWithARaisedWaistIsCertifiedSafe) {
-  expectCertified(Obstacle{0.02, 0.15, 1.0}, true);
+// The highest 20 mm deep box the defaults plan, with the pelvis turned 15 deg
+// (StepOverOptions::waist_yaw; 165 mm without the turn): certified like the others.
+TEST(VerifyPlanned, Box20x185HighestDefaultBoxAt20mmIsCertifiedSafe) {
+  expectCertified(Obstacle{0.02, 0.185, 1.0}, true);
 }
 
 // The paper's Fig. 8 box, planned with the turned waist and a 5 mm clearance

@@ -83,6 +83,9 @@ StepOverOptions plannerOptions(const PlannerArgs& a) {
   o.ankle_limit_margin = a.ankle_margin_deg * kDeg;
   o.max_sole_angle = a.max_sole_deg * kDeg;
   o.min_knee_flexion = a.min_knee_deg * kDeg;
+  if (!(a.waist_yaw_deg >= 0 && a.waist_yaw_deg <= 45))
+    throw std::invalid_argument(a.command + ": --waist-yaw = " + deg(a.waist_yaw_deg * kDeg) +
+                                " must be in [0, 45] deg");
   o.waist_yaw = a.waist_yaw_deg * kDeg;
   o.balance.limit_margin = a.limit_margin_deg * kDeg;
   o.balance.max_deviation = a.max_deviation_deg * kDeg;
@@ -240,8 +243,7 @@ void addPlannerOptions(CLI::App& cmd, PlannerArgs& a, bool with_obstacle) {
                  "Step 10 (ours, not the paper's): the pelvis turns about the vertical by this "
                  "angle in Phase 1 so that the swing leg's hip leads, holds it in Phase 2 and "
                  "turns back in Phase 3, deg (0..45; 0: off)")
-      ->capture_default_str()
-      ->check(CLI::Range(0.0, 45.0));
+      ->capture_default_str();
   cmd.add_option("--waist-travel", o.waist_travel_scale,
                  "Step 10: share of eq. (5)'s waist travel in Phases 1 and 3 (0..1)")
       ->capture_default_str();

@@ -271,8 +271,11 @@ struct StepOverOptions {
    *  p4), holds it through Phase 2 and turns back over Phase 3 (full angle at p'1, 0 at p'4).
    *  The hip yaw joints keep the feet pointing along x. With the hips 2a apart it moves each
    *  hip a sin(yaw) along x: the front foot comes within reach of a higher waist at p4 and the
-   *  stance knee stays further behind the obstacle. rad, in [0, pi/4]; 0: off (the paper's). */
-  double waist_yaw = 0.0;
+   *  stance knee stays further behind the obstacle. rad, in [0, pi/4]; 0: off (the paper's).
+   *  The default 15 deg: on the bundled HRP-2 the highest box planned (and certified) at each
+   *  depth is the same or higher than with 0 (10 mm deep: 140 -> 150 mm, 20 mm deep: 165 ->
+   *  185 mm); 20 deg loses 5 mm at 100 mm depth; on HRP-4C 50 x 70 and 50 x 80 mm plan. */
+  double waist_yaw = 15.0 * 3.14159265358979323846 / 180.0;
   /** The mirror for Phase 1, **decision**: p1, p2 and p3 this far above the waist line, p4 on
    *  it (the initial double support ends there). A higher waist straightens the stance (rear)
    *  leg, whose knee otherwise leans over the obstacle's near top edge. m, 0: off. */
