@@ -19,6 +19,12 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
+Eigen::Isometry3d translation(const Eigen::Vector3d& p) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = p;
+  return X;
+}
+
 /** s(u) = 10 u^3 - 15 u^4 + 6 u^5 (0 to 1 on [0, 1] with zero slope and curvature at both
  *  ends) or its first or second derivative. */
 double restToRest(double u, int derivative) {
@@ -210,8 +216,7 @@ double Motion::yawAt(double t, int derivative) const {
 }
 
 Eigen::Isometry3d basePose(const Eigen::Vector3d& p, double yaw) {
-  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translation() = p;
+  Eigen::Isometry3d X = translation(p);
   if (yaw != 0) X.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   return X;
 }
