@@ -91,6 +91,35 @@ void forEachStartTag(const std::string& text, const std::string& tag, F f) {
   }
 }
 
+/** True when the token is an optionally signed integer (integers) or decimal number: digits
+ *  with at most one '.', at least one digit before an optional exponent, and an exponent of
+ *  optionally signed digits. */
+bool isNumberToken(const std::string& t, bool integers) {
+  std::size_t i = 0;
+  if (i < t.size() && (t[i] == '+' || t[i] == '-')) ++i;
+  std::size_t digits = 0;
+  bool point = false;
+  for (; i < t.size(); ++i) {
+    const char c = t[i];
+    if (c >= '0' && c <= '9') {
+      ++digits;
+    } else if (c == '.' && !point && !integers) {
+      point = true;
+    } else {
+      break;
+    }
+  }
+  if (digits == 0) return false;
+  if (i < t.size() && !integers && (t[i] == 'e' || t[i] == 'E')) {
+    ++i;
+    if (i < t.size() && (t[i] == '+' || t[i] == '-')) ++i;
+    std::size_t exponent = 0;
+    for (; i < t.size() && t[i] >= '0' && t[i] <= '9'; ++i) ++exponent;
+    if (exponent == 0) return false;
+  }
+  return i == t.size();
+}
+
 /** assimp 5.2's COLLADA importer loops, allocating gigabytes, on a number list holding a
  *  non-numeric byte or more numbers than its `count` (found by fuzz_mesh: 2.4 GB and minutes
  *  for a 1 kB file), and reads through a null pointer on a <float_array> without `count`
@@ -119,19 +148,35 @@ void checkColladaNumberLists(const std::string& path, std::uintmax_t bytes) {
       if (text[gt - 1] == '/') return gt;  // empty element
       const std::size_t end = text.find(close, gt);
       if (end == std::string::npos) fail(path, "COLLADA <" + tag + "> is not closed");
+      // Every whitespace-separated token must be a whole number: an integer in the index and
+      // integer lists, a decimal number in <float_array>. (A lone "." in a <p> list made
+      // assimp allocate 2.4 GB: fuzz_mesh, 2026-12-23.)
+      const bool integers = tag != "float_array";
       std::size_t numbers = 0;
-      bool in_number = false;
-      for (std::size_t i = gt + 1; i < end; ++i) {
-        const unsigned char c = static_cast<unsigned char>(text[i]);
-        if (std::isspace(c)) {
-          in_number = false;
+      for (std::size_t i = gt + 1; i < end;) {
+        if (std::isspace(static_cast<unsigned char>(text[i]))) {
+          ++i;
           continue;
         }
-        if (!(std::isdigit(c) || c == '.' || c == '-' || c == '+' || c == 'e' || c == 'E'))
-          fail(path, "COLLADA <" + tag + "> holds a character that is not part of a number (byte " +
-                         std::to_string(i) + ")");
-        if (!in_number) ++numbers;
-        in_number = true;
+        std::size_t j = i;
+        while (j < end && !std::isspace(static_cast<unsigned char>(text[j]))) ++j;
+        const std::string token = text.substr(i, j - i);
+        if (!isNumberToken(token, integers)) {
+          std::string shown;  // printable, at most 40 bytes
+          for (std::size_t k = 0; k < token.size() && k < 40; ++k) {
+            const unsigned char c = static_cast<unsigned char>(token[k]);
+            static const char* const kHex = "0123456789abcdef";
+            if (std::isprint(c))
+              shown += static_cast<char>(c);
+            else
+              shown += std::string("\\x") + kHex[c >> 4] + kHex[c & 15];
+          }
+          fail(path, "COLLADA <" + tag + "> holds '" + shown + "' at byte " + std::to_string(i) +
+                         ": not part of a number list (" + (integers ? "integers" : "numbers") +
+                         " only)");
+        }
+        ++numbers;
+        i = j;
       }
       const std::optional<std::string> count =
           attributeValue(text.substr(name_end, gt - name_end), "count");

@@ -232,14 +232,24 @@ model_case("mesh_collada_bad_count",
            ["link 'base' <collision>", "meshes/collada_bad_count.dae",
             "<float_array count=\"12\"> holds 24 numbers"],
            note="assimp looped allocating gigabytes on this file (found by fuzz_mesh)")
-write("urdf/meshes/collada_no_count.dae",
-      open(os.path.join(HERE, "..", "fuzz", "corpus", "mesh", "regression_collada_no_count"),
-           "rb").read()[1:])
-model_case("mesh_collada_no_count",
-           urdf(link("base", geom='<mesh filename="meshes/collada_no_count.dae"/>')),
-           ["link 'base' <collision>", "meshes/collada_no_count.dae", "COLLADA <float_array>",
-            "has no count attribute"],
-           note="assimp read through a null pointer on this file (found by fuzz_mesh)")
+
+
+def fuzz_mesh_case(name, seed, expected, note):
+    """A model case whose only mesh is the fuzz_mesh regression seed `seed` (its first byte, the
+    fuzzer's extension pick, dropped), written as urdf/meshes/NAME.dae."""
+    mesh = "meshes/%s.dae" % name
+    write("urdf/" + mesh,
+          open(os.path.join(HERE, "..", "fuzz", "corpus", "mesh", seed), "rb").read()[1:])
+    model_case("mesh_" + name, urdf(link("base", geom='<mesh filename="%s"/>' % mesh)),
+               ["link 'base' <collision>", mesh] + expected, note=note)
+
+
+fuzz_mesh_case("collada_lone_point", "regression_collada_lone_point",
+               ["COLLADA <p> holds '.'", "not part of a number list (integers only)"],
+               "a lone '.' among the <p> indices: assimp asked for 2.4 GB (fuzz_mesh, seed 1)")
+fuzz_mesh_case("collada_no_count", "regression_collada_no_count",
+               ["COLLADA <float_array>", "has no count attribute"],
+               "assimp read through a null pointer on this file (found by fuzz_mesh)")
 model_case("no_collision_geometry", urdf(link("base", geom="")),
            ["none (no collision geometry)"], exit=0,
            note="the summary printed +-1.8e308 bounds for an empty box (fixed)")
