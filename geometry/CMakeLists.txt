@@ -8,7 +8,7 @@ target_include_directories(clearstep_geometry PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(clearstep_geometry
   PUBLIC Eigen3::Eigen
-  PRIVATE clearstep_warnings assimp::assimp ${urdfdom_LIBRARIES} ${TINYXML_LIBRARY} CGAL::CGAL nlohmann_json::nlohmann_json
+  PRIVATE clearstep_warnings clearstep_optimize assimp::assimp ${urdfdom_LIBRARIES} ${TINYXML_LIBRARY} CGAL::CGAL nlohmann_json::nlohmann_json
           Qhull::qhull_r)
 target_include_directories(clearstep_geometry SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS} ${TINYXML_INCLUDE_DIR})
 install(TARGETS clearstep_geometry EXPORT clearstepTargets

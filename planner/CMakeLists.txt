@@ -10,7 +10,7 @@ target_include_directories(clearstep_planner PUBLIC
 find_package(NLopt REQUIRED)
 target_link_libraries(clearstep_planner
   PUBLIC clearstep::geometry
-  PRIVATE clearstep_warnings nlohmann_json::nlohmann_json NLopt::nlopt)
+  PRIVATE clearstep_warnings clearstep_optimize nlohmann_json::nlohmann_json NLopt::nlopt)
 install(TARGETS clearstep_planner EXPORT clearstepTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -123,12 +123,18 @@ SelfClearance makeSelfClearance(const RobotModel& model, const RobotProfile& pro
 
 namespace {
 
-/** How far any vertex of body b moves from pose X0 to pose X1 (c1 = X1 * b.centre_L): the
- *  sphere centre's shift plus the rotation change's norm (Frobenius, >= the spectral norm) times
- *  the sphere radius. */
-double bodyMotion(const SelfClearance::Body& b, const Eigen::Isometry3d& X0,
-                  const Eigen::Isometry3d& X1, const Eigen::Vector3d& c1) {
-  return (c1 - X0 * b.centre_L).norm() + (X1.linear() - X0.linear()).norm() * b.radius;
+/** How far any vertex of one body moves relative to the other when their relative pose goes
+ *  from X0 to X1 (the second body's pose in the first's frame), which bounds how much the
+ *  distance between them can change (a rigid motion of both leaves it unchanged): the sphere
+ *  centre's shift plus the rotation change's norm (Frobenius, >= the spectral norm) times the
+ *  radius, for whichever body gives the smaller figure. */
+double relativeMotion(const SelfClearance::Body& a, const SelfClearance::Body& b,
+                      const Eigen::Isometry3d& X0, const Eigen::Isometry3d& X1) {
+  const double turn = (X1.linear() - X0.linear()).norm();  // the same for the inverses
+  const double b_moves = (X1 * b.centre_L - X0 * b.centre_L).norm() + turn * b.radius;
+  const double a_moves =
+      (X1.inverse() * a.centre_L - X0.inverse() * a.centre_L).norm() + turn * a.radius;
+  return std::min(a_moves, b_moves);
 }
 
 }  // namespace
@@ -136,54 +142,79 @@ double bodyMotion(const SelfClearance::Body& b, const Eigen::Isometry3d& X0,
 double selfClearance(const RobotModel& model, const SelfClearance& sc,
                      const std::vector<Eigen::Isometry3d>& X_WL, double enough, std::string* pair,
                      SelfClearanceMemo* memo) {
-  if (memo && memo->warm.size() != sc.pairs.size()) {
-    memo->warm.assign(sc.pairs.size(), Eigen::Vector3d::Zero());
-    memo->bound.assign(sc.pairs.size(), -std::numeric_limits<double>::infinity());
-    memo->X_A.assign(sc.pairs.size(), Eigen::Isometry3d::Identity());
-    memo->X_B.assign(sc.pairs.size(), Eigen::Isometry3d::Identity());
+  const std::size_t nb = sc.bodies.size(), np = sc.pairs.size();
+  constexpr double kNone = -std::numeric_limits<double>::infinity();
+  // Without a memo, a fresh one: nothing carried over (no bound, no slack, no direction).
+  SelfClearanceMemo fresh;
+  SelfClearanceMemo& w = memo ? *memo : fresh;
+  // Each body's sphere centre in W, posed once for all its pairs, and the path it has travelled.
+  if (w.warm.size() != np || w.centre.size() != nb || w.enough != enough) {
+    w.warm.assign(np, Eigen::Vector3d::Zero());
+    w.bound.assign(np, kNone);
+    w.X_AB.assign(np, Eigen::Isometry3d::Identity());
+    w.sphere_until.assign(np, kNone);
+    w.centre.resize(nb);
+    for (std::size_t i = 0; i < nb; ++i)
+      w.centre[i] = X_WL[static_cast<std::size_t>(sc.bodies[i].link)] * sc.bodies[i].centre_L;
+    w.travel.assign(nb, 0.0);
+    w.posed.resize(nb);
+    w.enough = enough;
+  } else {
+    for (std::size_t i = 0; i < nb; ++i) {
+      const Eigen::Vector3d c =
+          X_WL[static_cast<std::size_t>(sc.bodies[i].link)] * sc.bodies[i].centre_L;
+      w.travel[i] += (c - w.centre[i]).norm();
+      w.centre[i] = c;
+    }
   }
-  Eigen::Vector3d cold = Eigen::Vector3d::Zero();
-  // The bounding spheres first; a body's vertices are posed only for a pair they do not settle.
-  std::vector<std::vector<Eigen::Vector3d>> posed(sc.bodies.size());
+  // A body's vertices are posed only for a pair the cheaper bounds do not settle.
+  w.is_posed.assign(nb, 0);
   auto posedVertices = [&](std::size_t i) -> const std::vector<Eigen::Vector3d>& {
-    if (posed[i].empty()) {
+    if (!w.is_posed[i]) {
       const auto& b = sc.bodies[i];
       const Eigen::Isometry3d& X = X_WL[static_cast<std::size_t>(b.link)];
-      posed[i].resize(b.p_L.size());
-      for (std::size_t k = 0; k < b.p_L.size(); ++k) posed[i][k] = transformPoint(X, b.p_L[k]);
+      w.posed[i].resize(b.p_L.size());
+      for (std::size_t k = 0; k < b.p_L.size(); ++k) w.posed[i][k] = transformPoint(X, b.p_L[k]);
+      w.is_posed[i] = 1;
     }
-    return posed[i];
+    return w.posed[i];
   };
-  // Each body's sphere centre in W, posed once for all its pairs.
-  std::vector<Eigen::Vector3d> centre(sc.bodies.size());
-  for (std::size_t i = 0; i < sc.bodies.size(); ++i)
-    centre[i] = X_WL[static_cast<std::size_t>(sc.bodies[i].link)] * sc.bodies[i].centre_L;
   double best = std::numeric_limits<double>::infinity();
-  std::size_t best_k = sc.pairs.size();
-  for (std::size_t k = 0; k < sc.pairs.size(); ++k) {
+  std::size_t best_k = np;
+  const Eigen::Vector3d* const c = w.centre.data();
+  const double* const travel = w.travel.data();
+  double* const sphere_until = w.sphere_until.data();
+  for (std::size_t k = 0; k < np; ++k) {
     const auto ia = static_cast<std::size_t>(sc.pairs[k].first),
                ib = static_cast<std::size_t>(sc.pairs[k].second);
+    // The spheres were far enough apart by a slack, and their centres have since travelled
+    // less than it between them: |c_a - c_b| - r_a - r_b still reaches `enough`.
+    const double travelled = travel[ia] + travel[ib];
+    if (travelled + 1e-12 < sphere_until[k]) continue;
+    // The spheres' gap |c_a - c_b| - r_a - r_b reaches `enough` (a lower bound already large
+    // enough) when |c_a - c_b| >= reach = enough + r_a + r_b: compared squared, without the
+    // square root, the square of reach rounded up by 1e-12 relative (a few ulps would do).
     const SelfClearance::Body& A = sc.bodies[ia];
     const SelfClearance::Body& B = sc.bodies[ib];
+    const double reach = enough + A.radius + B.radius;
+    const double d2 = (c[ia] - c[ib]).squaredNorm();
+    if (reach <= 0 || d2 >= reach * reach * (1 + 1e-12)) {
+      sphere_until[k] = travelled + std::sqrt(d2) - reach;
+      continue;
+    }
     const Eigen::Isometry3d& X_A = X_WL[static_cast<std::size_t>(A.link)];
     const Eigen::Isometry3d& X_B = X_WL[static_cast<std::size_t>(B.link)];
-    const double spheres = (centre[ia] - centre[ib]).norm() - A.radius - B.radius;
-    if (spheres >= enough) continue;  // a lower bound already large enough
-    if (memo && memo->bound[k] - bodyMotion(A, memo->X_A[k], X_A, centre[ia]) -
-                        bodyMotion(B, memo->X_B[k], X_B, centre[ib]) - 1e-12 >=
-                    enough)
-      continue;  // the earlier bound, less the motion since, is still large enough
-    Eigen::Vector3d& z = memo ? memo->warm[k] : (cold = Eigen::Vector3d::Zero());
+    const Eigen::Isometry3d X_AB = X_A.inverse() * X_B;
+    if (w.bound[k] - relativeMotion(A, B, w.X_AB[k], X_AB) - 1e-12 >= enough)
+      continue;  // the earlier bound, less the relative motion since, is still large enough
     // The direction that settled this pair at the previous, nearby pose first: most pairs stay
     // settled by it, and then no vertex is posed.
-    double d = -std::numeric_limits<double>::infinity();
+    Eigen::Vector3d& z = w.warm[k];
+    double d = kNone;
     if (z.squaredNorm() > 0) d = posedAxisGap(A.p_L, X_A, B.p_L, X_B, z);
     if (!(d >= enough)) d = hullLowerBound(posedVertices(ia), posedVertices(ib), enough, 1e-4, z);
-    if (memo) {
-      memo->bound[k] = d;
-      memo->X_A[k] = X_A;
-      memo->X_B[k] = X_B;
-    }
+    w.bound[k] = d;
+    w.X_AB[k] = X_AB;
     if (d < best) {
       best = d;
       best_k = k;

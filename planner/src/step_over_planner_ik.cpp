@@ -48,6 +48,11 @@ void prepareFastIk(const RobotModel& model, LegData& leg) {
   g.u = points[3] - g.H;
   g.v = A - points[3];
   g.d = g.u.y() + g.v.y();
+  const Eigen::Vector2d u2(g.u.x(), g.u.z()), v2(g.v.x(), g.v.z());
+  g.lu = u2.norm();
+  g.lv = v2.norm();
+  g.alpha_u = std::atan2(u2.y(), u2.x());
+  g.alpha_v = std::atan2(v2.y(), v2.x());
   g.R_BF0 = X.linear();
   g.c_F = g.R_BF0.transpose() * (X.translation() - A);
   for (std::size_t k = 0; k < 6; ++k) {
@@ -70,12 +75,11 @@ bool fastLegIk(const LegData& leg, const Eigen::Isometry3d& X_BF, std::array<dou
   const double w_x = -r.x();
   const double w_z_abs = std::sqrt(std::max(0.0, rho * rho - g.d * g.d));
   const Eigen::Vector2d u2(g.u.x(), g.u.z()), v2(g.v.x(), g.v.z());
-  const double lu = u2.norm(), lv = v2.norm();
+  const double lu = g.lu, lv = g.lv;
   const double L = std::hypot(w_x, w_z_abs);
   const double C = (L * L - lu * lu - lv * lv) / (2 * lu * lv);
   if (C > 1 + kCosineSlack || C < -1 - kCosineSlack) return false;
-  const double alpha_u = std::atan2(u2.y(), u2.x()), alpha_v = std::atan2(v2.y(), v2.x());
-  const double q4_straight = g.s[3] * (alpha_v - alpha_u);
+  const double q4_straight = g.s[3] * (g.alpha_v - g.alpha_u);
   const double q4 = q4_straight + std::acos(std::clamp(C, -1.0, 1.0));
   const double t4 = g.s[3] * q4;
   const Eigen::Vector2d m = Eigen::Rotation2Dd(t4) * u2 + v2;

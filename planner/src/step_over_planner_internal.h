@@ -32,6 +32,8 @@ struct FastLegGeometry {
   Eigen::Matrix3d R_BF0 = Eigen::Matrix3d::Identity();
   double d = 0;
   std::array<bool, 6> revolute_limited{};
+  /** From u and v, fixed per leg: their x-z lengths and angles atan2(z, x). */
+  double lu = 0, lv = 0, alpha_u = 0, alpha_v = 0;
 };
 
 /** The collision meshes of one link of a leg, for the 3D-conservative sagittal check
@@ -57,6 +59,15 @@ struct LegMesh {
     Box box;
   };
   std::vector<Cluster> clusters;  ///< cover `triangles` in order
+  /** A bounding-box tree over the clusters, in preorder: a node's box holds its subtree's
+   *  triangles; a leaf names its cluster, an inner node has cluster -1; `skip` is the index of
+   *  the first node after its subtree (where a query goes when the box is far enough away). */
+  struct Node {
+    Box box;
+    int cluster = -1;
+    int skip = 0;
+  };
+  std::vector<Node> tree;
 };
 
 /** One leg of the robot as the planner uses it. */
@@ -120,9 +131,15 @@ Eigen::Matrix3d soleRotation(double alpha, double beta);
 /** The foot link pose for an ankle at (x, y, z) with sole angle alpha and roll beta. */
 Eigen::Isometry3d footLinkPose(const LegData& leg, double ankle_height, double x, double y,
                                double z, double alpha, double beta = 0.0);
+/** Same, with the sole orientation R_WS = soleRotation(alpha, beta) given. */
+Eigen::Isometry3d footLinkPose(const LegData& leg, double ankle_height, double x, double y,
+                               double z, const Eigen::Matrix3d& R_WS);
 /** The sole frame pose for the same. */
 Eigen::Isometry3d solePose(double ankle_height, double x, double y, double z, double alpha,
                            double beta = 0.0);
+/** Same, with the sole orientation given. */
+Eigen::Isometry3d solePose(double ankle_height, double x, double y, double z,
+                           const Eigen::Matrix3d& R_WS);
 
 /** The swing sole's roll that follows the leg (StepOverOptions::swing_foot_roll): the change
  *  of the roll of the hip-ankle line in the y-z plane since the ankle was on the floor,
@@ -212,21 +229,31 @@ struct SelfClearance {
 };
 SelfClearance makeSelfClearance(const RobotModel& model, const RobotProfile& profile,
                                 const std::vector<int>& moving_joints);
-/** What selfClearance() carries from one call to the next on a sequence of nearby poses, one
- *  entry per pair: the direction its iteration ended with, and the bound it reached with the
- *  two bodies' poses then. */
+/** What selfClearance() carries from one call to the next on a sequence of nearby poses (with
+ *  the same pairs and `enough`; anything else starts afresh): per pair, the direction its
+ *  iteration ended with, the bound it reached, the second body's pose in the first's frame then,
+ *  and the two bodies' summed travel up to which their spheres stay apart; per body, its sphere
+ *  centre at the last call and the path length it has travelled; and scratch space. */
 struct SelfClearanceMemo {
   std::vector<Eigen::Vector3d> warm;
-  std::vector<double> bound;                ///< -inf: none yet
-  std::vector<Eigen::Isometry3d> X_A, X_B;  ///< the poses `bound` holds for
+  std::vector<double> bound;                        ///< -inf: none yet
+  std::vector<Eigen::Isometry3d> X_AB;              ///< the relative pose `bound` holds for
+  std::vector<double> sphere_until;                 ///< -inf: none yet
+  std::vector<Eigen::Vector3d> centre;              ///< W, m
+  std::vector<double> travel;                       ///< m
+  double enough = 0;                                ///< the `enough` the entries were made for
+  std::vector<std::vector<Eigen::Vector3d>> posed;  ///< scratch: posed vertices
+  std::vector<char> is_posed;                       ///< scratch: posed at this call
 };
 /** The smallest lower bound of the pairs' distances at the link poses X_WL, m; a pair whose bound
  *  reaches `enough` is not refined further (the result is then only known to be >= enough).
  *  `pair` receives "LINK_A / LINK_B" of the smallest. With `memo` (kept by the caller across
  *  calls on a sequence of nearby poses), each pair's iteration starts where the previous call
- *  ended, and a pair whose earlier bound less how far its bodies have moved since (sphere
- *  centre shift plus rotation change times radius, for each body) still reaches `enough` is
- *  settled without its vertices; the result is a lower bound either way. */
+ *  ended; a pair whose spheres were apart by a slack that their centres' travel since has not
+ *  used up is settled without a look, and a pair whose earlier bound less how far one body has
+ *  moved relative to the other since (sphere centre shift plus rotation change times radius, in
+ *  the other's frame: a rigid motion of both leaves their distance unchanged) still reaches
+ *  `enough` is settled without its vertices; the result is a lower bound either way. */
 double selfClearance(const RobotModel& model, const SelfClearance& sc,
                      const std::vector<Eigen::Isometry3d>& X_WL, double enough,
                      std::string* pair = nullptr, SelfClearanceMemo* memo = nullptr);

@@ -64,10 +64,11 @@ LegMesh::Box centreAndHalf(const Eigen::AlignedBox3d& box) {
 }
 
 /** Splits m.triangles into clusters of at most kLeaf triangles: halves by the triangle centroids'
- *  median along the longest axis of their box, recursively; reorders m.triangles to match. */
+ *  median along the longest axis of their box, recursively; reorders m.triangles to match, and
+ *  records the halving as m.tree. */
 void clusterTriangles(LegMesh& m) {
   constexpr std::size_t kLeaf = 24;
-  std::vector<std::array<int, 3>> tris = m.triangles;
+  const std::vector<std::array<int, 3>> tris = m.triangles;
   std::vector<Eigen::Vector3d> centroid(tris.size());
   for (std::size_t i = 0; i < tris.size(); ++i)
     centroid[i] =
@@ -78,15 +79,18 @@ void clusterTriangles(LegMesh& m) {
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   m.triangles.clear();
   m.clusters.clear();
-  std::vector<std::pair<std::size_t, std::size_t>> todo = {{0, order.size()}};
-  while (!todo.empty()) {
-    const auto [b, e] = todo.back();
-    todo.pop_back();
+  m.tree.clear();
+  auto split = [&](auto& self, std::size_t b, std::size_t e) -> void {
+    Eigen::AlignedBox3d box;  // of the triangles' vertices
+    for (std::size_t i = b; i < e; ++i)
+      for (int v : tris[order[i]]) box.extend(m.p_L[static_cast<std::size_t>(v)]);
+    const std::size_t node = m.tree.size();
+    m.tree.push_back({centreAndHalf(box), -1, 0});
     if (e - b > kLeaf) {
-      Eigen::AlignedBox3d box;
-      for (std::size_t i = b; i < e; ++i) box.extend(centroid[order[i]]);
+      Eigen::AlignedBox3d cbox;
+      for (std::size_t i = b; i < e; ++i) cbox.extend(centroid[order[i]]);
       Eigen::Index axis = 0;
-      box.sizes().maxCoeff(&axis);
+      cbox.sizes().maxCoeff(&axis);
       const std::size_t mid = b + (e - b) / 2;
       std::nth_element(order.begin() + static_cast<std::ptrdiff_t>(b),
                        order.begin() + static_cast<std::ptrdiff_t>(mid),
@@ -95,26 +99,25 @@ void clusterTriangles(LegMesh& m) {
                          return centroid[x][axis] < centroid[y][axis] ||
                                 (centroid[x][axis] == centroid[y][axis] && x < y);
                        });
-      todo.push_back({mid, e});
-      todo.push_back({b, mid});
-      continue;
-    }
-    LegMesh::Cluster c;
-    c.begin = static_cast<int>(m.triangles.size());
-    Eigen::AlignedBox3d box;
-    for (std::size_t i = b; i < e; ++i) {
-      m.triangles.push_back(tris[order[i]]);
-      for (int v : tris[order[i]]) {
-        c.vertices.push_back(v);
-        box.extend(m.p_L[static_cast<std::size_t>(v)]);
+      self(self, b, mid);
+      self(self, mid, e);
+    } else {
+      LegMesh::Cluster c;
+      c.begin = static_cast<int>(m.triangles.size());
+      for (std::size_t i = b; i < e; ++i) {
+        m.triangles.push_back(tris[order[i]]);
+        for (int v : tris[order[i]]) c.vertices.push_back(v);
       }
+      std::sort(c.vertices.begin(), c.vertices.end());
+      c.vertices.erase(std::unique(c.vertices.begin(), c.vertices.end()), c.vertices.end());
+      c.end = static_cast<int>(m.triangles.size());
+      c.box = m.tree[node].box;
+      m.tree[node].cluster = static_cast<int>(m.clusters.size());
+      m.clusters.push_back(std::move(c));
     }
-    std::sort(c.vertices.begin(), c.vertices.end());
-    c.vertices.erase(std::unique(c.vertices.begin(), c.vertices.end()), c.vertices.end());
-    c.end = static_cast<int>(m.triangles.size());
-    c.box = centreAndHalf(box);
-    m.clusters.push_back(std::move(c));
-  }
+    m.tree[node].skip = static_cast<int>(m.tree.size());
+  };
+  split(split, 0, order.size());
 }
 
 /** An x-z box. */
@@ -225,9 +228,18 @@ double legMeshRectDistance(const LegData& leg, const std::vector<Eigen::Isometry
     if (meshBoxRectDistance(X, m, rect) >= limit) continue;
     p.resize(m.p_L.size());
     double d_mesh = std::numeric_limits<double>::infinity();
-    for (const LegMesh::Cluster& c : m.clusters) {
-      const Box2 cb = projectedBox(X, c.box);
-      if (boxRectDistance(cb.x0, cb.x1, cb.z0, cb.z1, rect) >= std::min(d_mesh, limit)) continue;
+    // Down the box tree (an inner root holds the mesh's box, tested above): a subtree whose box is
+    // as far as the nearest triangle so far, or the limit, is skipped whole.
+    for (std::size_t n = m.tree.empty() || m.tree[0].cluster >= 0 ? 0 : 1; n < m.tree.size();) {
+      const LegMesh::Node& node = m.tree[n];
+      const Box2 nb = projectedBox(X, node.box);
+      if (boxRectDistance(nb.x0, nb.x1, nb.z0, nb.z1, rect) >= std::min(d_mesh, limit)) {
+        n = static_cast<std::size_t>(node.skip);
+        continue;
+      }
+      ++n;
+      if (node.cluster < 0) continue;
+      const LegMesh::Cluster& c = m.clusters[static_cast<std::size_t>(node.cluster)];
       for (int v : c.vertices) {
         const Eigen::Vector3d w = transformPoint(X, m.p_L[static_cast<std::size_t>(v)]);
         p[static_cast<std::size_t>(v)] = Point2(w.x(), w.z());

@@ -53,13 +53,19 @@ Failure solveLegAt(const CheckContext& ctx, const LegData& leg, const Eigen::Vec
   out.beta = 0;
   if (ctx.options->swing_foot_roll)
     followingRoll(leg, robot.ankle_height, X_WB, v_WB, w_WB, y, pose.z, vel.z, out.beta, beta_dot);
-  const Eigen::Isometry3d X_WF =
-      footLinkPose(leg, robot.ankle_height, pose.x, y, pose.z, pose.alpha, out.beta);
+  const Eigen::Matrix3d R = soleRotation(pose.alpha, out.beta);
+  const Eigen::Isometry3d X_WF = footLinkPose(leg, robot.ankle_height, pose.x, y, pose.z, R);
   const Eigen::Isometry3d X_BF = X_WB.inverse() * X_WF;
-  Failure f;
-  f.t = t;
-  f.part = part;
-  f.where = leg.name + " leg";
+  // The failure, built only when there is one (this runs twice per waypoint).
+  auto failure = [&](FailKind kind, std::string message) {
+    Failure f;
+    f.kind = kind;
+    f.t = t;
+    f.part = part;
+    f.where = leg.name + " leg";
+    f.message = std::move(message);
+    return f;
+  };
   bool reachable = false;
   if (leg.fast.ok) {
     reachable = fastLegIk(leg, X_BF, out.q);
@@ -73,52 +79,47 @@ Failure solveLegAt(const CheckContext& ctx, const LegData& leg, const Eigen::Vec
   if (!reachable) {
     const LegIkResult ik =
         solveLeg(*robot.model, leg.chain, X_BF, std::vector<double>(out.q.begin(), out.q.end()));
-    f.kind = FailKind::Ik;
-    f.message = "leg IK: the " + leg.name + " leg cannot reach its foot at " + at(t, part) +
-                " (ankle (" + fmt(pose.x) + ", " + fmt(y) + ", " + fmt(pose.z) + ") m, sole " +
-                fmt(pose.alpha * 180 / kPi, 2) + " deg, waist (" + fmt(p_WB.x()) + ", " +
-                fmt(p_WB.y()) + ", " + fmt(p_WB.z()) + ") m): " +
-                (ik.reachable ? std::string("out of reach of the closed form") : ik.message);
-    return f;
+    return failure(
+        FailKind::Ik,
+        "leg IK: the " + leg.name + " leg cannot reach its foot at " + at(t, part) + " (ankle (" +
+            fmt(pose.x) + ", " + fmt(y) + ", " + fmt(pose.z) + ") m, sole " +
+            fmt(pose.alpha * 180 / kPi, 2) + " deg, waist (" + fmt(p_WB.x()) + ", " +
+            fmt(p_WB.y()) + ", " + fmt(p_WB.z()) + ") m): " +
+            (ik.reachable ? std::string("out of reach of the closed form") : ik.message));
   }
   std::string beyond;
+  FailKind beyond_kind = FailKind::Ik;
   for (std::size_t k = 0; k < 6; ++k) {
     if (!leg.has_limits[k] || (out.q[k] >= leg.lower[k] && out.q[k] <= leg.upper[k])) continue;
     const Joint& j = robot.model->joints()[static_cast<std::size_t>(leg.chain.joints[k])];
     beyond += (beyond.empty() ? "'" : "; '") + j.name + "' q = " + fmt(out.q[k], 6) + " rad " +
               (out.q[k] < leg.lower[k] ? "below " + fmt(leg.lower[k], 6)
                                        : "above " + fmt(leg.upper[k], 6));
-    if (k == kKnee && out.q[k] > leg.upper[k]) f.kind = FailKind::KneeUpper;
+    if (k == kKnee && out.q[k] > leg.upper[k]) beyond_kind = FailKind::KneeUpper;
   }
   if (!beyond.empty()) {
-    if (f.kind == FailKind::None) f.kind = FailKind::Ik;
+    Failure f =
+        failure(beyond_kind, "leg IK: the " + leg.name + " leg is outside its joint limits at " +
+                                 at(t, part) + ": " + beyond);
     f.beyond_limits = true;
-    f.message = "leg IK: the " + leg.name + " leg is outside its joint limits at " + at(t, part) +
-                ": " + beyond;
     return f;
   }
-  if (out.q[kKnee] < ctx.min_knee) {
-    f.kind = FailKind::Knee;
-    f.message = "knee bound: the " + leg.name + " knee is flexed " +
-                fmt(out.q[kKnee] * 180 / kPi, 2) + " deg < " + fmt(ctx.min_knee * 180 / kPi, 2) +
-                " deg at " + at(t, part);
-    return f;
-  }
+  if (out.q[kKnee] < ctx.min_knee)
+    return failure(FailKind::Knee, "knee bound: the " + leg.name + " knee is flexed " +
+                                       fmt(out.q[kKnee] * 180 / kPi, 2) + " deg < " +
+                                       fmt(ctx.min_knee * 180 / kPi, 2) + " deg at " + at(t, part));
   legFrames(*robot.model, leg, X_WB, out.q, out.frames);
   const double e_p = (out.frames.X_WFoot.translation() - X_WF.translation()).norm();
   const double e_R = (out.frames.X_WFoot.linear() - X_WF.linear()).norm();
-  if (!(e_p <= 1e-8 && e_R <= 1e-8)) {  // fail closed, as solveLegAnalytic() does
-    f.kind = FailKind::Ik;
-    f.message = "leg IK: the " + leg.name + " leg's closed-form solution misses its target by " +
-                fmt(e_p, 12) + " m at " + at(t, part);
-    return f;
-  }
+  if (!(e_p <= 1e-8 && e_R <= 1e-8))  // fail closed, as solveLegAnalytic() does
+    return failure(FailKind::Ik, "leg IK: the " + leg.name +
+                                     " leg's closed-form solution misses its target by " +
+                                     fmt(e_p, 12) + " m at " + at(t, part));
   // Foot link origin velocity and angular velocity, from the ankle's polynomial derivatives.
   // R = Rx(beta) Ry(alpha): w = beta' x + Rx(beta) alpha' y.
   const Eigen::Vector3d w_F =
       beta_dot * Eigen::Vector3d::UnitX() +
       Eigen::AngleAxisd(out.beta, Eigen::Vector3d::UnitX()) * Eigen::Vector3d(0.0, vel.alpha, 0.0);
-  const Eigen::Matrix3d R = soleRotation(pose.alpha, out.beta);
   const Eigen::Vector3d v_F = Eigen::Vector3d(vel.x, 0.0, vel.z) + w_F.cross(R * leg.c_AF);
   // The base's twist carries the leg: v_F = v_WB + w_WB x (p_F - p_WB) + J_v qdot, w_F = w_WB +
   // J_w qdot.
@@ -127,17 +128,14 @@ Failure solveLegAt(const CheckContext& ctx, const LegData& leg, const Eigen::Vec
   const Eigen::Matrix<double, 6, 1> qdot = out.frames.J.partialPivLu().solve(rhs);
   for (std::size_t k = 0; k < 6; ++k) {
     out.qdot[k] = qdot[static_cast<Eigen::Index>(k)];
-    if (!std::isfinite(out.qdot[k])) {
-      f.kind = FailKind::Speed;
-      f.message = "leg velocity: the " + leg.name + " leg Jacobian is singular at " + at(t, part);
-      return f;
-    }
+    if (!std::isfinite(out.qdot[k]))
+      return failure(FailKind::Speed, "leg velocity: the " + leg.name +
+                                          " leg Jacobian is singular at " + at(t, part));
     if (leg.speed[k] > 0 && std::abs(out.qdot[k]) > leg.speed[k]) {
       const Joint& j = robot.model->joints()[static_cast<std::size_t>(leg.chain.joints[k])];
-      f.kind = FailKind::Speed;
-      f.message = "joint speed: '" + j.name + "' moves at " + fmt(out.qdot[k], 3) +
-                  " rad/s, beyond its limit " + fmt(leg.speed[k], 3) + " rad/s at " + at(t, part);
-      return f;
+      return failure(FailKind::Speed, "joint speed: '" + j.name + "' moves at " +
+                                          fmt(out.qdot[k], 3) + " rad/s, beyond its limit " +
+                                          fmt(leg.speed[k], 3) + " rad/s at " + at(t, part));
     }
   }
   poseLeg(*robot.profile, out.frames, out.posed);

@@ -82,6 +82,25 @@ Eigen::Isometry3d jointMotion(const Joint& j, double q) {
   return M;
 }
 
+/** X = X * jointMotion(j, q) for a revolute joint about +-e_k (k = Joint::aligned_axis): two of
+ *  X's columns mixed, the third scaled, instead of a full product. Bit for bit the values of
+ *  composePoses(X, jointMotion(j, q)) up to the sign of a zero: Eigen's AngleAxis gives the
+ *  motion's diagonal entry on the axis as (1 - c) + c and its off-axis entries as c and
+ *  +-a_k s, the other entries are zeros, which add nothing, and a sum of two products does not
+ *  depend on their order. */
+void rotateAboutAlignedAxis(Eigen::Isometry3d& X, const Joint& j, double q) {
+  const int k = j.aligned_axis, i = (k + 1) % 3, jj = (k + 2) % 3;
+  const double c = std::cos(q), s = std::sin(q);
+  const double sk = j.axis_J[k] * s, one = (1.0 - c) + c;
+  Eigen::Matrix4d& M = X.matrix();
+  for (int r = 0; r < 3; ++r) {
+    const double xi = M(r, i), xj = M(r, jj);
+    M(r, k) *= one;
+    M(r, i) = xi * c + xj * sk;
+    M(r, jj) = xj * c - xi * sk;
+  }
+}
+
 template <class Points>
 Rect2 boundsOf(const Points& pts) {
   Rect2 b{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
@@ -189,7 +208,10 @@ void legFrames(const RobotModel& model, const LegData& leg, const Eigen::Isometr
     if (j.type != JointType::Fixed) {
       axis[k] = X.linear() * j.axis_J;
       origin[k] = X.translation();
-      X = composePoses(X, jointMotion(j, q[k]));
+      if (j.aligned_axis >= 0 && j.type != JointType::Prismatic)
+        rotateAboutAlignedAxis(X, j, q[k]);
+      else
+        X = composePoses(X, jointMotion(j, q[k]));
       ++k;
     }
     out.X_WPath[pi] = X;
@@ -218,17 +240,27 @@ Eigen::Matrix3d soleRotation(double alpha, double beta) {
       .toRotationMatrix();
 }
 
-Eigen::Isometry3d solePose(double ankle_height, double x, double y, double z, double alpha,
-                           double beta) {
+Eigen::Isometry3d solePose(double ankle_height, double x, double y, double z,
+                           const Eigen::Matrix3d& R_WS) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.linear() = soleRotation(alpha, beta);
+  X.linear() = R_WS;
   X.translation() = Eigen::Vector3d(x, y, z) - X.linear() * Eigen::Vector3d(0, 0, ankle_height);
   return X;
 }
 
+Eigen::Isometry3d solePose(double ankle_height, double x, double y, double z, double alpha,
+                           double beta) {
+  return solePose(ankle_height, x, y, z, soleRotation(alpha, beta));
+}
+
+Eigen::Isometry3d footLinkPose(const LegData& leg, double ankle_height, double x, double y,
+                               double z, const Eigen::Matrix3d& R_WS) {
+  return solePose(ankle_height, x, y, z, R_WS) * leg.X_FS.inverse();
+}
+
 Eigen::Isometry3d footLinkPose(const LegData& leg, double ankle_height, double x, double y,
                                double z, double alpha, double beta) {
-  return solePose(ankle_height, x, y, z, alpha, beta) * leg.X_FS.inverse();
+  return footLinkPose(leg, ankle_height, x, y, z, soleRotation(alpha, beta));
 }
 
 void followingRoll(const LegData& leg, double ankle_height, const Eigen::Isometry3d& X_WB,
@@ -250,8 +282,8 @@ void poseLeg(const RobotProfile& profile, const LegFrames& f, PosedLeg& out) {
   };
   const SagittalOutline& o = profile.outline;
   out.thigh = {place(f.X_WThigh, o.thigh.front()), place(f.X_WThigh, o.thigh.back())};
-  out.shank.clear();
-  for (const Point2& p : o.shank) out.shank.push_back(place(f.X_WShank, p));
+  out.shank.resize(o.shank.size());
+  for (std::size_t i = 0; i < o.shank.size(); ++i) out.shank[i] = place(f.X_WShank, o.shank[i]);
   out.gap = {sagittal(f.X_WShank.translation()), sagittal(f.X_WAnkle.translation())};
   for (std::size_t i = 0; i < 3; ++i) out.foot[i] = place(f.X_WAnkle, o.foot[i]);
 }

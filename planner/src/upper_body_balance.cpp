@@ -102,8 +102,14 @@ Eigen::Vector3d UpperBodyBalancer::centerOfMass(const Eigen::Isometry3d& X_WB,
 
 Eigen::MatrixXd UpperBodyBalancer::comJacobian(const Eigen::Isometry3d& X_WB,
                                                const Eigen::VectorXd& q) {
+  comJacobianInto(X_WB, q, J3_);
+  return J3_;
+}
+
+void UpperBodyBalancer::comJacobianInto(const Eigen::Isometry3d& X_WB, const Eigen::VectorXd& q,
+                                        Eigen::Matrix3Xd& J) {
   computePoses(X_WB, q);
-  Eigen::MatrixXd J(3, static_cast<Eigen::Index>(joint_.size()));
+  J.resize(3, static_cast<Eigen::Index>(joint_.size()));
   for (std::size_t i = 0; i < joint_.size(); ++i) {
     const Joint& j = model_->joints()[static_cast<std::size_t>(joint_[i])];
     const std::size_t c = static_cast<std::size_t>(j.child_link);
@@ -115,7 +121,6 @@ Eigen::MatrixXd UpperBodyBalancer::comJacobian(const Eigen::Isometry3d& X_WB,
     }
     J.col(static_cast<Eigen::Index>(i)) = axis.cross(moment) / total_mass_;
   }
-  return J;
 }
 
 UpperBodyStep UpperBodyBalancer::step(const Eigen::Isometry3d& X_WB, Eigen::VectorXd& q,
@@ -131,69 +136,75 @@ UpperBodyStep UpperBodyBalancer::step(const Eigen::Isometry3d& X_WB, Eigen::Vect
                                 std::to_string(model_->nq()));
   if (!com_now.allFinite() || !target.allFinite())
     throw std::invalid_argument("UpperBodyBalancer::step(): the CoM or the target is not finite");
-  const Eigen::MatrixXd J3 = comJacobian(X_WB, q);  // also fills p_Cm_
+  comJacobianInto(X_WB, q, J3_);  // also fills p_Cm_
   const Eigen::Vector3d c = bufferCentreOfMass();
 
   UpperBodyStep out;
   out.com_predicted = c.head<2>();
   out.com_desired = target + (com_now - target) * std::exp(-options_.gain * dt);
   const Eigen::Vector2d e = out.com_desired - out.com_predicted;
-  const Eigen::MatrixXd J = J3.topRows(2);
+  J_ = J3_.topRows(2);
+  const Eigen::MatrixXd& J = J_;
   const std::size_t n = joint_.size();
+  const auto N = static_cast<Eigen::Index>(n);
 
   // The box each joint's step must stay in: position limits shrunk by the margin, a share of
-  // the velocity limit; never forcing a move, never moving further out.
-  std::vector<double> lo(n), hi(n);
+  // the velocity limit; never forcing a move, never moving further out. (The buffers are
+  // members: this runs at every waypoint.)
+  lo_.resize(n);
+  hi_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const double qi = q[q_index_[i]];
     const double rest = q_rest[q_index_[i]];
-    lo[i] = std::max(lower_[i] + options_.limit_margin, rest - options_.max_deviation) - qi;
-    hi[i] = std::min(upper_[i] - options_.limit_margin, rest + options_.max_deviation) - qi;
+    lo_[i] = std::max(lower_[i] + options_.limit_margin, rest - options_.max_deviation) - qi;
+    hi_[i] = std::min(upper_[i] - options_.limit_margin, rest + options_.max_deviation) - qi;
     if (speed_[i] > 0) {
       const double cap = options_.speed_fraction * speed_[i] * dt;
-      lo[i] = std::max(lo[i], -cap);
-      hi[i] = std::min(hi[i], cap);
+      lo_[i] = std::max(lo_[i], -cap);
+      hi_[i] = std::min(hi_[i], cap);
     }
-    lo[i] = std::min(lo[i], 0.0);
-    hi[i] = std::max(hi[i], 0.0);
+    lo_[i] = std::min(lo_[i], 0.0);
+    hi_[i] = std::max(hi_[i], 0.0);
   }
 
-  std::vector<bool> fixed(n, false);
-  Eigen::VectorXd dq = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
+  fixed_.assign(n, 0);
+  dq_.setZero(N);
+  Eigen::VectorXd& dq = dq_;
   const double lambda2 = options_.damping * options_.damping;
   for (std::size_t round = 0; round <= n; ++round) {
-    std::vector<Eigen::Index> free;
+    free_.clear();
     Eigen::Vector2d rhs = e;
     for (std::size_t i = 0; i < n; ++i) {
       const auto ii = static_cast<Eigen::Index>(i);
-      if (fixed[i]) {
+      if (fixed_[i]) {
         rhs -= J.col(ii) * dq[ii];
       } else {
-        free.push_back(ii);
+        free_.push_back(ii);
       }
     }
-    if (free.empty()) break;
-    Eigen::MatrixXd Jf(2, static_cast<Eigen::Index>(free.size()));
-    Eigen::VectorXd post(static_cast<Eigen::Index>(free.size()));
-    for (std::size_t c2 = 0; c2 < free.size(); ++c2) {
-      const auto col = static_cast<Eigen::Index>(c2);
-      Jf.col(col) = J.col(free[c2]);
-      const int qi = q_index_[static_cast<std::size_t>(free[c2])];
-      post[col] = options_.posture_gain * dt * (q_rest[qi] - q[qi]);
+    if (free_.empty()) break;
+    const auto nf = static_cast<Eigen::Index>(free_.size());
+    Jf_.resize(2, nf);
+    post_.resize(nf);
+    for (Eigen::Index col = 0; col < nf; ++col) {
+      Jf_.col(col) = J.col(free_[static_cast<std::size_t>(col)]);
+      const int qi = q_index_[static_cast<std::size_t>(free_[static_cast<std::size_t>(col)])];
+      post_[col] = options_.posture_gain * dt * (q_rest[qi] - q[qi]);
     }
-    const Eigen::Matrix2d A = Jf * Jf.transpose() + lambda2 * Eigen::Matrix2d::Identity();
+    const Eigen::Matrix2d A = Jf_ * Jf_.transpose() + lambda2 * Eigen::Matrix2d::Identity();
     const Eigen::Matrix2d Ainv = A.inverse();
     // Task by damped least squares, then the posture in the (damped) null space.
-    Eigen::VectorXd d = Jf.transpose() * (Ainv * rhs);
-    d += post - Jf.transpose() * (Ainv * (Jf * post));
+    d_.noalias() = Jf_.transpose() * (Ainv * rhs);
+    d_ += post_ - Jf_.transpose() * (Ainv * (Jf_ * post_));
     bool violated = false;
-    for (std::size_t c2 = 0; c2 < free.size(); ++c2) {
-      const std::size_t i = static_cast<std::size_t>(free[c2]);
-      const double v = d[static_cast<Eigen::Index>(c2)];
-      dq[free[c2]] = v;
-      if (v < lo[i] || v > hi[i]) {
-        dq[free[c2]] = v < lo[i] ? lo[i] : hi[i];
-        fixed[i] = true;
+    for (Eigen::Index col = 0; col < nf; ++col) {
+      const Eigen::Index fi = free_[static_cast<std::size_t>(col)];
+      const std::size_t i = static_cast<std::size_t>(fi);
+      const double v = d_[col];
+      dq[fi] = v;
+      if (v < lo_[i] || v > hi_[i]) {
+        dq[fi] = v < lo_[i] ? lo_[i] : hi_[i];
+        fixed_[i] = 1;
         violated = true;
       }
     }
@@ -201,7 +212,7 @@ UpperBodyStep UpperBodyBalancer::step(const Eigen::Isometry3d& X_WB, Eigen::Vect
   }
   for (std::size_t i = 0; i < n; ++i) {
     q[q_index_[i]] += dq[static_cast<Eigen::Index>(i)];
-    if (fixed[i]) ++out.saturated;
+    if (fixed_[i]) ++out.saturated;
   }
   out.com_linear = out.com_predicted + J * dq;
   // Only the upper body moved: re-pose its links (the same arithmetic as a whole-body pass).

@@ -120,6 +120,7 @@ TEST(StepOverConservative, ClusteredMeshDistanceEqualsTheOneClusterScan) {
       for (int v = 0; v < static_cast<int>(m.p_L.size()); ++v) all.vertices.push_back(v);
       all.box = m.box;
       m.clusters = {all};
+      m.tree = {{m.box, 0, 1}};
     }
     for (int trial = 0; trial < 300; ++trial) {
       std::vector<Eigen::Isometry3d> X(leg->meshes.size());
@@ -208,7 +209,10 @@ TEST(StepOverConservative, OutlineOnlyPlanIsCaughtByTheMeshRecheck) {
 TEST(StepOverConservative, SelfClearanceMemoStaysABoundAlongAMotion) {
   // Two boxes, one turning and sliding toward the other through and past `enough`; oracle: the
   // brute-force mesh distance at every pose. A bound carried forward from an earlier pose must
-  // be lowered by the motion since: claiming `enough` means the boxes are that far apart.
+  // be lowered by the motion since: claiming `enough` means the boxes are that far apart. The
+  // second run carries both boxes along a common rigid motion as well (a turn about an axis
+  // 0.4 m away and a slide, as the waist carries the upper body): the memo's relative-motion
+  // bound must see only the relative motion, and its sphere-travel skip all of the spheres'.
   const TriangleMesh a = makeBox({0.10, 0.06, 0.04}), b = makeBox({0.05, 0.08, 0.12});
   detail::SelfClearance sc;
   for (int l = 0; l < 2; ++l) {
@@ -220,26 +224,36 @@ TEST(StepOverConservative, SelfClearanceMemoStaysABoundAlongAMotion) {
   }
   sc.pairs = {{0, 1}};
   constexpr double kEnough = 0.05;
-  detail::SelfClearanceMemo memo;
-  int settled = 0, unsettled = 0;
-  for (int k = 0; k <= 400; ++k) {
-    const double s = k / 400.0;
-    std::vector<Eigen::Isometry3d> X(2, Eigen::Isometry3d::Identity());
-    X[1].translation() = Eigen::Vector3d(0.35 - 0.3 * s, 0.02 * std::sin(9 * s), 0.01);
-    X[1].linear() =
-        Eigen::AngleAxisd(2.0 * s, Eigen::Vector3d(0.3, 1, 0.2).normalized()).toRotationMatrix();
-    const double exact = meshDistance(a, X[0], b, X[1]).distance;
-    const double d = detail::selfClearance(hrp2().model, sc, X, kEnough, nullptr, &memo);
-    EXPECT_LE(std::min(d, kEnough), exact + 1e-12) << k;
-    if (d >= kEnough) {
-      EXPECT_GE(exact, kEnough) << k;
-      ++settled;
-    } else {
-      ++unsettled;
+  for (const bool carried : {false, true}) {
+    detail::SelfClearanceMemo memo;
+    int settled = 0, unsettled = 0;
+    for (int k = 0; k <= 400; ++k) {
+      const double s = k / 400.0;
+      std::vector<Eigen::Isometry3d> X(2, Eigen::Isometry3d::Identity());
+      X[1].translation() = Eigen::Vector3d(0.35 - 0.3 * s, 0.02 * std::sin(9 * s), 0.01);
+      X[1].linear() =
+          Eigen::AngleAxisd(2.0 * s, Eigen::Vector3d(0.3, 1, 0.2).normalized()).toRotationMatrix();
+      if (carried) {
+        Eigen::Isometry3d C = Eigen::Isometry3d::Identity();
+        C.translation() = Eigen::Vector3d(0.5 * s, 0.1 * s, 0.0);
+        C.rotate(Eigen::AngleAxisd(1.5 * s, Eigen::Vector3d::UnitZ()));
+        C.translate(Eigen::Vector3d(0.4, 0.0, 0.0));
+        X[0] = C * X[0];
+        X[1] = C * X[1];
+      }
+      const double exact = meshDistance(a, X[0], b, X[1]).distance;
+      const double d = detail::selfClearance(hrp2().model, sc, X, kEnough, nullptr, &memo);
+      EXPECT_LE(std::min(d, kEnough), exact + 1e-12) << carried << " " << k;
+      if (d >= kEnough) {
+        EXPECT_GE(exact, kEnough) << carried << " " << k;
+        ++settled;
+      } else {
+        ++unsettled;
+      }
     }
+    EXPECT_GT(settled, 100) << carried;
+    EXPECT_GT(unsettled, 50) << carried;
   }
-  EXPECT_GT(settled, 100);
-  EXPECT_GT(unsettled, 50);
 }
 
 TEST(StepOverConservative, UpperBodyKeepsTheArmsClearOfBodyAndThighs) {

@@ -106,6 +106,9 @@ class UpperBodyBalancer {
   /** Link poses (rotation, origin) and CoMs in W into the buffers: a forward pass over the
    *  joints with 3 x 3 rotations (the same kinematics as forwardKinematics(), faster). */
   void computePoses(const Eigen::Isometry3d& X_WB, const Eigen::VectorXd& q);
+  /** comJacobian() into J (resized to 3 x n_u). */
+  void comJacobianInto(const Eigen::Isometry3d& X_WB, const Eigen::VectorXd& q,
+                       Eigen::Matrix3Xd& J);
   /** p_Cm_ from X_WL_. */
   void updateLinkComs();
   /** The buffers' CoM, m. */
@@ -120,6 +123,13 @@ class UpperBodyBalancer {
   double total_mass_ = 0;
   std::vector<Eigen::Isometry3d> X_WL_;  ///< buffer: link poses in W
   std::vector<Eigen::Vector3d> p_Cm_;    ///< buffer: link CoMs in W, m
+  // step()'s buffers, kept between calls.
+  Eigen::Matrix3Xd J3_;
+  Eigen::MatrixXd J_, Jf_;
+  Eigen::VectorXd dq_, post_, d_;
+  std::vector<double> lo_, hi_;
+  std::vector<char> fixed_;
+  std::vector<Eigen::Index> free_;
 };
 
 }  // namespace clearstep
