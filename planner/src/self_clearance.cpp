@@ -148,24 +148,22 @@ double selfClearance(const RobotModel& model, const SelfClearance& sc,
   SelfClearanceMemo fresh;
   SelfClearanceMemo& w = memo ? *memo : fresh;
   // Each body's sphere centre in W, posed once for all its pairs, and the path it has travelled.
-  if (w.warm.size() != np || w.centre.size() != nb || w.enough != enough) {
+  const bool afresh = w.warm.size() != np || w.centre.size() != nb || w.enough != enough;
+  if (afresh) {
     w.warm.assign(np, Eigen::Vector3d::Zero());
     w.bound.assign(np, kNone);
     w.X_AB.assign(np, Eigen::Isometry3d::Identity());
     w.sphere_until.assign(np, kNone);
     w.centre.resize(nb);
-    for (std::size_t i = 0; i < nb; ++i)
-      w.centre[i] = X_WL[static_cast<std::size_t>(sc.bodies[i].link)] * sc.bodies[i].centre_L;
     w.travel.assign(nb, 0.0);
     w.posed.resize(nb);
     w.enough = enough;
-  } else {
-    for (std::size_t i = 0; i < nb; ++i) {
-      const Eigen::Vector3d c =
-          X_WL[static_cast<std::size_t>(sc.bodies[i].link)] * sc.bodies[i].centre_L;
-      w.travel[i] += (c - w.centre[i]).norm();
-      w.centre[i] = c;
-    }
+  }
+  for (std::size_t i = 0; i < nb; ++i) {
+    const Eigen::Vector3d c =
+        X_WL[static_cast<std::size_t>(sc.bodies[i].link)] * sc.bodies[i].centre_L;
+    if (!afresh) w.travel[i] += (c - w.centre[i]).norm();
+    w.centre[i] = c;
   }
   // A body's vertices are posed only for a pair the cheaper bounds do not settle.
   w.is_posed.assign(nb, 0);

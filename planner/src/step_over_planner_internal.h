@@ -51,12 +51,11 @@ struct LegMesh {
     double pad_scale = 1;  ///< 1 + |centre|_1, the rounding pad's scale in projectedBox()
   };
   Box box;  ///< the vertices' bounding box
-  /** Nearby triangles, so that a distance query skips a group by its box: triangles
-   *  [begin, end), their vertices (indices into p_L) and their bounding box. */
+  /** Nearby triangles, so that a distance query skips a group by its box (the box of its leaf
+   *  in `tree`): triangles [begin, end) and their vertices (indices into p_L). */
   struct Cluster {
     int begin = 0, end = 0;
     std::vector<int> vertices;
-    Box box;
   };
   std::vector<Cluster> clusters;  ///< cover `triangles` in order
   /** A bounding-box tree over the clusters, in preorder: a node's box holds its subtree's

@@ -111,7 +111,6 @@ void clusterTriangles(LegMesh& m) {
       std::sort(c.vertices.begin(), c.vertices.end());
       c.vertices.erase(std::unique(c.vertices.begin(), c.vertices.end()), c.vertices.end());
       c.end = static_cast<int>(m.triangles.size());
-      c.box = m.tree[node].box;
       m.tree[node].cluster = static_cast<int>(m.clusters.size());
       m.clusters.push_back(std::move(c));
     }

@@ -118,7 +118,6 @@ TEST(StepOverConservative, ClusteredMeshDistanceEqualsTheOneClusterScan) {
       all.begin = 0;
       all.end = static_cast<int>(m.triangles.size());
       for (int v = 0; v < static_cast<int>(m.p_L.size()); ++v) all.vertices.push_back(v);
-      all.box = m.box;
       m.clusters = {all};
       m.tree = {{m.box, 0, 1}};
     }
